@@ -92,3 +92,17 @@ def test_design_card_command_on_the_default_case(tmp_path):
                                    "-o", str(tmp_path / "d.nc"), "--json"])
     assert res.exit_code == 0, res.output
     assert json.loads(res.output)["status"] == "completed"
+
+
+def test_help_shows_no_python_type_names():
+    """Flags are plain flags and choices are listed: no command's help shows ``<bool>`` or
+    ``<str>`` (typer's default rendering of a flag without a metavar, --help included)."""
+    import typer
+
+    group = typer.main.get_command(app)
+    names = [""] + sorted(group.commands)
+    for name in names:
+        res = CliRunner().invoke(app, ([name] if name else []) + ["--help"],
+                                 env={"COLUMNS": "200"})
+        assert res.exit_code == 0, (name, res.output)
+        assert "<bool>" not in res.output and "<str>" not in res.output, (name, res.output)

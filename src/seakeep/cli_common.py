@@ -81,6 +81,43 @@ class OneLineErrors(TyperGroup):
             sys.exit(exc.exit_code)
         sys.exit(rv if isinstance(rv, int) else EXIT_OK)
 
+    # typer gives its own --help option no metavar, which its help then shows as ``<bool>``
+    def get_help_option(self, ctx):
+        return _plain(super().get_help_option(ctx))
+
+    def get_command(self, ctx, name):
+        cmd = super().get_command(ctx, name)
+        if cmd is not None:
+            _plain(cmd.get_help_option(ctx))
+            for param in cmd.params:
+                _name_free_text(param)
+        return cmd
+
+
+def _plain(option):
+    if option is not None:
+        option.metavar = ""
+    return option
+
+
+#: what a free-text option holds, shown in the help instead of typer's ``<str>``
+_FREE_TEXT = {"scheduler": "ADDRESS", "forces": "MODELS", "coefficients": "PROVIDER",
+              "speed": "SPEED", "direct": "KEY=VALUE,...", "polar": "KEY=VALUE,...",
+              "x": "DIM", "y": "DIM", "var": "VARIABLE"}
+
+
+def _name_free_text(param) -> None:
+    if not isinstance(param, typer.core.TyperOption) or param.metavar is not None:
+        return
+    if param.is_flag or param.display_type(None) != "<str>":
+        return
+    name = (param.name or "").lower()
+    param.metavar = _FREE_TEXT.get(name, "RANGE" if _is_range(param) else name.upper())
+
+
+def _is_range(param) -> bool:
+    return "start:stop:step" in (param.help or "")
+
 
 def writable(**outputs) -> None:
     """Check, before any work, that each output given (option name -> path or None) can be

@@ -147,7 +147,7 @@ def parse_values(text: str, unit: str, what: str, default_unit: str | None = Non
 
 def to_knots(u):
     """Speed(s) in m/s as knots (for coordinates labelled ``kn``)."""
-    return u * 3600.0 / 1852.0
+    return u / KNOT
 
 
 def parse_quantity(text, unit: str, what: str, default_unit: str | None = None) -> float:

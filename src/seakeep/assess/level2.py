@@ -22,6 +22,7 @@ import time
 import attrs
 import numpy as np
 
+from ..constants import G
 from ..waves.spectra import pierson_moskowitz
 from .criteria import paragraph
 from .level1 import r_pr
@@ -54,7 +55,7 @@ C2_CASES = (("head K1", 180.0, 0), ("head K2", 180.0, 1), ("head K3", 180.0, 2),
 _TP_OVER_TZ = (1.25 * math.pi) ** 0.25
 
 
-def grim_factor(omega, L: float, g: float = 9.81, cos_mu: float = 1.0):
+def grim_factor(omega, L: float, g: float = G, cos_mu: float = 1.0):
     """Grim's effective-wave transfer function ``rho = 2 x sin x / (pi^2 - x^2)``,
     ``x = k L |cos mu| / 2``: amplitude of the length-L cosine (crest amidships) that fits a
     wave of frequency ``omega`` over the ship length best in least squares (rho = 1 at
@@ -66,7 +67,7 @@ def grim_factor(omega, L: float, g: float = 9.81, cos_mu: float = 1.0):
     return np.where(near, 1.0, 2 * x * np.sin(x) / safe)
 
 
-def effective_wave_height(hs, tz, L: float, factor: float, g: float = 9.81, cos_mu: float = 1.0,
+def effective_wave_height(hs, tz, L: float, factor: float, g: float = G, cos_mu: float = 1.0,
                           n: int = 4000):
     """``H_eff = factor x 4 sqrt(int rho^2 S d omega)`` for two-parameter spectra of ``hs``
     (m) and zero-crossing period ``tz`` (s), arrays (2.5.3.3, Grim's effective wave)."""

@@ -15,6 +15,7 @@ from importlib import resources
 import attrs
 import numpy as np
 
+from ..constants import G
 from .criteria import Criteria
 
 __all__ = ["ScatterTable", "load_scatter", "sixteen_wave_cases", "WaveCases"]
@@ -73,7 +74,7 @@ class WaveCases:
 
 
 def sixteen_wave_cases(table: ScatterTable | None = None, criteria: Criteria | None = None,
-                       g: float = 9.81) -> WaveCases:
+                       g: float = G) -> WaveCases:
     """The 16 wave cases of MSC.1/Circ.1627 2.5.3.2 derived from the scatter table.
 
     ``W_i`` = column total / table total, ``lambda_i = g (1.0864 T_z)^2 / (2 pi)``,

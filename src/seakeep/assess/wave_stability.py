@@ -14,6 +14,7 @@ import math
 import attrs
 import numpy as np
 
+from ..constants import G
 from ..hydrostatics import gz_curve
 from ..stability import crest_wave
 
@@ -32,7 +33,7 @@ class ProfileWave:
     length: float
     height: float
     crest: float      # earth X of a crest (the CG is at X = 0), m
-    g: float = 9.81
+    g: float = G
 
     @property
     def is_calm(self) -> bool:

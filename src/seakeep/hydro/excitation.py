@@ -85,6 +85,7 @@ from seakeep.hydro.kernels import filon_exp_integral
 from seakeep.hydro.section_geometry import section_contours
 from seakeep.hydro.strip import DOFS, interp_sectional, section_positions
 from seakeep.schema import CaseError
+from seakeep.units import to_knots
 from seakeep.waves.dispersion import wave_number
 
 __all__ = [
@@ -93,6 +94,9 @@ __all__ = [
     "froude_krylov_sectional",
     "froude_krylov",
     "diffraction",
+    "diffraction_on",
+    "StripGeometry",
+    "strip_geometry",
     "wave_excitation",
 ]
 
@@ -222,7 +226,27 @@ def froude_krylov_sectional(omega, heading, contour, *, z_cg: float,
     return out
 
 
-def _prepare_geometry(sectional, x, contour, shape, need_contour=True):
+@attrs.frozen
+class StripGeometry:
+    """The sections of a strip model as the excitation needs them.
+
+    ``x`` (n_x,) station positions from the CG (m, increasing); ``order`` the permutation
+    from the Dataset's station order to ``x``'s; ``geo`` the ``beam``, ``draught`` and
+    ``area`` of each section in that order; ``contour`` the ``(y, z)`` section shapes
+    (n_x, n_points) or None.
+    """
+
+    x: np.ndarray
+    order: np.ndarray
+    geo: dict
+    contour: tuple | None
+
+
+def strip_geometry(sectional, x=None, contour=None, shape: str = "lewis",
+                   need_contour: bool = True) -> StripGeometry:
+    """The :class:`StripGeometry` of a sectional Dataset (``x``: positions or None for
+    ``sectional.x``; ``contour``: given shapes, else made from beam, draught and area as
+    ``shape`` says, docs/theory.md §4.7)."""
     xs, order = section_positions(sectional, x)
     geo = {}
     for name in ("beam", "draught", "area"):
@@ -233,7 +257,7 @@ def _prepare_geometry(sectional, x, contour, shape, need_contour=True):
             raise CaseError(f"section {name} must be finite and >= 0")
         geo[name] = v
     if not need_contour:
-        return xs, order, geo, None
+        return StripGeometry(xs, order, geo, None)
     if contour is None:
         # Lewis radiation coefficients already carry (and reported) the clipped sections
         reported = sectional.attrs.get("method") == "lewis"
@@ -244,7 +268,7 @@ def _prepare_geometry(sectional, x, contour, shape, need_contour=True):
         if cy.ndim != 2 or cy.shape[0] != xs.size or cz.shape != cy.shape:
             raise ValueError(f"contour y and z must both have shape (n_x={xs.size}, n_points)")
         cy, cz = cy[order], cz[order]
-    return xs, order, geo, (cy, cz)
+    return StripGeometry(xs, order, geo, (cy, cz))
 
 
 def froude_krylov(omega, heading, x, contour, *, z_cg: float,
@@ -308,9 +332,9 @@ def diffraction(sectional: xr.Dataset, x, omega, heading, speed=0.0, *,
     -------
     (n_omega, n_mu, n_U, 3) complex.
     """
-    xs, order, geo, _ = _prepare_geometry(sectional, x, None, "box", need_contour=False)
-    return _diffraction(sectional, xs, order, geo, omega, heading, speed, env, transom,
-                        potentials, z_cg)
+    geometry = strip_geometry(sectional, x, None, "box", need_contour=False)
+    return diffraction_on(sectional, geometry, omega, heading, speed, env, transom,
+                          potentials, z_cg)
 
 
 def _averaged_momentum(coef, B, T, w, k, mu, we, env):
@@ -327,8 +351,10 @@ def _averaged_momentum(coef, B, T, w, k, mu, we, env):
     return (a33 - 1j * b33 / we[None]) * vz, (a24 - 1j * b24 / we[None]) * vy
 
 
-def _diffraction(sectional, xs, order, geo, omega, heading, speed, env, transom,
-                 potentials=None, z_cg=0.0):
+def diffraction_on(sectional, geometry: StripGeometry, omega, heading, speed, env, transom,
+                   potentials=None, z_cg=0.0):
+    """:func:`diffraction` on a :class:`StripGeometry` made once (:func:`strip_geometry`)."""
+    xs, order, geo = geometry.x, geometry.order, geometry.geo
     for v in ("a33", "b33", "a24", "b24"):
         if v not in sectional:
             raise ValueError(f"sectional Dataset lacks {v!r}")
@@ -421,9 +447,10 @@ def wave_excitation(sectional: xr.Dataset, x, omega, heading, speed=0.0, *, z_cg
     if not math.isfinite(z_cg):
         raise ValueError("z_cg must be finite")
     w, mu, U = check_wave_grid(omega, heading, speed)
-    xs, order, geo, cont = _prepare_geometry(sectional, x, contour, shape)
+    geometry = strip_geometry(sectional, x, contour, shape)
+    xs, cont = geometry.x, geometry.contour
     fk = froude_krylov(w, mu, xs, cont, z_cg=z_cg, env=env)           # (w, mu, 3)
-    dif = _diffraction(sectional, xs, order, geo, w, mu, U, env, transom, potentials, z_cg)
+    dif = diffraction_on(sectional, geometry, w, mu, U, env, transom, potentials, z_cg)
     fk4 = np.broadcast_to(fk[:, :, None, :], dif.shape)
     k = wave_number(w, env.depth, env.g)
     we = w[:, None, None] - k[:, None, None] * U[None, None, :] * np.cos(mu)[None, :, None]
@@ -448,7 +475,7 @@ def wave_excitation(sectional: xr.Dataset, x, omega, heading, speed=0.0, *, z_cg
             "speed": ("speed", U, {"units": "m/s"}),
             "dof": ("dof", list(DOFS)),
             "heading_deg": ("heading", np.degrees(mu), {"units": "deg"}),
-            "speed_kn": ("speed", U * 3600.0 / 1852.0, {"units": "kn"}),
+            "speed_kn": ("speed", to_knots(U), {"units": "kn"}),
         },
         attrs={"convention": "F(t) = Re(F a exp(i omega_e t)), phase relative to the wave "
                              "elevation at the CG",

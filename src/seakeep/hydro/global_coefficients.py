@@ -62,6 +62,7 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
+from ..constants import G
 from ..schema import CaseError
 from ..units import to_knots
 from .kernels import retardation_kernel
@@ -139,7 +140,7 @@ class GlobalCoefficients:
 
     def __init__(self, omega, added_mass, damping, added_mass_inf, *, z_cg: float,
                  provider: str, excitation_source: Callable | None = None,
-                 attrs: dict | None = None, g: float = 9.81, depth: float = math.inf):
+                 attrs: dict | None = None, g: float = G, depth: float = math.inf):
         w = np.asarray(omega, dtype=float)
         if w.ndim != 1 or w.size < 2 or np.any(~np.isfinite(w)) or np.any(w <= 0) or np.any(
                 np.diff(w) <= 0):

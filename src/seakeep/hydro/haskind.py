@@ -42,6 +42,7 @@ import math
 import attrs
 import numpy as np
 
+from ..constants import G
 from .frank import frank_coefficients
 from .section_geometry import lewis_section_contour
 from .strip import interp_sectional
@@ -127,7 +128,7 @@ def concatenate_potentials(a: SectionPotentials, b: SectionPotentials) -> Sectio
                         psi=np.concatenate([a.psi, b.psi], axis=1))
 
 
-def section_potentials(contours, omega, g: float = 9.81, *,
+def section_potentials(contours, omega, g: float = G, *,
                        n_panels: int | None = 40) -> SectionPotentials:
     """Frank solutions with their potentials for half-section contours (keel -> waterline,
     the form :func:`seakeep.hydro.frank.frank_coefficients` takes; None = dry)."""

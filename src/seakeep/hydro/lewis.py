@@ -46,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..constants import RHO, G
 from ..schema import CaseError
 from .frank import frank_section
 from .section_geometry import lewis_parameters, lewis_points
@@ -63,7 +64,7 @@ _PI = np.pi
 _FALLBACK_PANELS = 80
 
 
-def lewis_infinite_frequency(a1, a3, M, rho: float = 1025.0) -> dict[str, np.ndarray]:
+def lewis_infinite_frequency(a1, a3, M, rho: float = RHO) -> dict[str, np.ndarray]:
     """Infinite-frequency sectional added mass of Lewis forms in closed form, roll about O.
 
     See the module docstring for the formulas (derived from the map, checked against the
@@ -288,7 +289,7 @@ def required_terms(a1, a3, n_min: int = 20, n_max: int = 160, tol: float = 1e-5)
     return np.clip(need, n_min, n_max).astype(int)
 
 
-def lewis_radiation(x, beam, draught, area, omega, rho: float = 1025.0, g: float = 9.81,
+def lewis_radiation(x, beam, draught, area, omega, rho: float = RHO, g: float = G,
                        n_terms: int = 20, *, max_terms: int = 160, n_points: int | None = None,
                        min_fraction: float = 1e-3, warn: bool = True) -> xr.Dataset:
     """Sectional added mass and damping of Lewis forms (Ursell-Tasai multipoles).

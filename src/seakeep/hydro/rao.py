@@ -30,10 +30,10 @@ import xarray as xr
 
 from seakeep.environment import Environment
 from seakeep.hydro.excitation import (
-    _diffraction,
-    _prepare_geometry,
     check_wave_grid,
+    diffraction_on,
     froude_krylov,
+    strip_geometry,
 )
 from seakeep.hydro.strip import DOFS, global_coefficients
 from seakeep.units import to_knots
@@ -80,8 +80,7 @@ class StripModel:
         self.env = env
         self.z_cg = float(z_cg)
         self.transom = bool(transom)
-        self._xs, self._order, self._geo, self._contour = _prepare_geometry(
-            sectional, x, contour, shape)
+        self.geometry = strip_geometry(sectional, x, contour, shape)
         self._x_in = x
         grid = np.asarray(sectional["omega"].values, dtype=float)
         self.omega_range = (float(grid[0]), float(grid[-1]))
@@ -94,8 +93,8 @@ class StripModel:
     def froude_krylov(self, omega, heading: float) -> np.ndarray:
         """Linear Froude-Krylov excitation (n_omega, 3) complex per unit wave amplitude on the
         section shapes of this model."""
-        return froude_krylov(omega, [heading], self._xs, self._contour, z_cg=self.z_cg,
-                             env=self.env)[:, 0, :]
+        return froude_krylov(omega, [heading], self.geometry.x, self.geometry.contour,
+                             z_cg=self.z_cg, env=self.env)[:, 0, :]
 
     def excitation(self, omega, heading: float, U: float) -> np.ndarray:
         """Excitation (n_omega, 3) complex per unit wave amplitude at one heading and speed."""
@@ -104,9 +103,8 @@ class StripModel:
 
     def diffraction(self, omega, heading: float, U: float) -> np.ndarray:
         """Diffraction excitation (n_omega, 3) complex per unit wave amplitude."""
-        return _diffraction(self.sectional, self._xs, self._order, self._geo, omega, [heading],
-                            [U], self.env, self.transom, self.potentials,
-                            self.z_cg)[:, 0, 0, :]
+        return diffraction_on(self.sectional, self.geometry, omega, [heading], [U], self.env,
+                              self.transom, self.potentials, self.z_cg)[:, 0, 0, :]
 
 
 # ------------------------------------------------------------------ input adapters

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import RHO, G
 from ..schema import CaseError, Option
 from .rigid_body import MODES, FileCoefficientProvider, RigidBodyTable
 
@@ -81,7 +82,7 @@ def read_bemio(path, body: int = 1) -> RigidBodyTable:
         sp = "simulation_parameters"
         w = np.asarray(_get(f, f"{sp}/w", src), float).reshape(-1)
         rho = _scalar(_get(f, f"{sp}/rho", src))
-        g = _scalar(_get(f, f"{sp}/g", src)) if f"{sp}/g" in f else 9.81
+        g = _scalar(_get(f, f"{sp}/g", src)) if f"{sp}/g" in f else G
         depth = _scalar(_get(f, f"{sp}/water_depth", src)) if f"{sp}/water_depth" in f else None
         dirs = np.radians(np.asarray(_get(f, f"{sp}/wave_dir", src), float).reshape(-1))
         b = f"body{body}"
@@ -147,7 +148,7 @@ def write_bemio(path, table: RigidBodyTable, matlab_order: bool = True):
     h5py = _h5py(str(path))
     if table.modes != MODES:
         raise ValueError("write_bemio needs all six modes")
-    rho, g = table.rho or 1025.0, table.g or 9.81
+    rho, g = table.rho or RHO, table.g or G
     w = table.omega
 
     def order(a):  # (nw, 6, 6) -> Python order (6, 6, nw), or MATLAB's seen by h5py (reversed)

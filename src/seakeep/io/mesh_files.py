@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import G
 from ..schema import CaseError
 
 __all__ = ["read_mesh_file", "read_stl", "read_gdf", "read_nemoh", "write_stl", "write_gdf",
@@ -204,7 +205,7 @@ def write_stl(path, vertices, triangles, binary: bool = False):
                                   binary=binary)
 
 
-def write_gdf(path, vertices, quads, ulen: float = 1.0, g: float = 9.81, isx=0, isy=0):
+def write_gdf(path, vertices, quads, ulen: float = 1.0, g: float = G, isx=0, isy=0):
     """A WAMIT GDF file of quad panels (index arrays of 4; a triangle repeats a vertex)."""
     v = np.asarray(vertices, float)
     out = ["seakeep GDF", f"{ulen:g} {g:g}", f"{isx} {isy}", str(len(quads))]

@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..constants import RHO, G
 from ..schema import CaseError, Option, one_of, positive
 from .rigid_body import MODES, FileCoefficientProvider, RigidBodyTable
 
@@ -111,7 +112,7 @@ def _check_complete(blocks: dict, order: list, path: Path, what: str):
                         f"{max(sizes.values())}: truncated file?", file=str(path))
 
 
-def read_wamit_1(path, ulen: float = 1.0, rho: float = 1025.0, convention: str = "wamit",
+def read_wamit_1(path, ulen: float = 1.0, rho: float = RHO, convention: str = "wamit",
                  frequency_column: str = "period"):
     """Added mass and damping of a ``.1`` file, SI.
 
@@ -165,7 +166,7 @@ def read_wamit_1(path, ulen: float = 1.0, rho: float = 1025.0, convention: str =
     return modes, np.array(finite_w), A, B, A_inf, A_zero
 
 
-def read_wamit_3(path, ulen: float = 1.0, rho: float = 1025.0, g: float = 9.81,
+def read_wamit_3(path, ulen: float = 1.0, rho: float = RHO, g: float = G,
                  frequency_column: str = "period"):
     """Excitation of a ``.3`` / ``.3fk`` / ``.3sc`` file per metre of wave amplitude, SI.
 
@@ -218,7 +219,7 @@ def read_wamit_3(path, ulen: float = 1.0, rho: float = 1025.0, g: float = 9.81,
     return (tuple(MODES[i - 1] for i in present), np.array(omegas), np.radians(betas), F)
 
 
-def read_wamit_hst(path, ulen: float = 1.0, rho: float = 1025.0, g: float = 9.81,
+def read_wamit_hst(path, ulen: float = 1.0, rho: float = RHO, g: float = G,
                    convention: str = "wamit"):
     """Hydrostatic stiffness (6, 6), SI, of a ``.hst`` file."""
     path = Path(path)
@@ -236,7 +237,7 @@ def stem_of(path) -> Path:
     return p.with_suffix("") if p.suffix.lower() in _EXT else p
 
 
-def read_wamit(path, ulen: float = 1.0, rho: float = 1025.0, g: float = 9.81,
+def read_wamit(path, ulen: float = 1.0, rho: float = RHO, g: float = G,
                convention: str = "wamit", frequency_column: str = "period",
                excitation: str = "auto") -> RigidBodyTable:
     """A WAMIT result set ``stem.1`` (+ ``.3``, ``.3fk``, ``.3sc``, ``.hst`` when present).

@@ -15,6 +15,7 @@ from collections.abc import Mapping
 import attrs
 import numpy as np
 
+from ...constants import RHO, G
 from ...hydro.section_geometry import LewisRangeWarning, lewis_bounds, lewis_form
 
 __all__ = [
@@ -75,8 +76,8 @@ class HullParams:
     Cb: float
     Cm: float
     OG: float
-    rho: float = 1025.0
-    g: float = 9.81
+    rho: float = RHO
+    g: float = G
     nu: float = NU_SEAWATER
 
     def __attrs_post_init__(self):
@@ -118,7 +119,7 @@ class BilgeKeel:
         _pos("bilge keel length", self.length)
 
 
-def nondimensional_damping(B44, rho: float, volume: float, B: float, g: float = 9.81):
+def nondimensional_damping(B44, rho: float, volume: float, B: float, g: float = G):
     """Ikeda's ``B_hat = B44 / (rho V B^2) * sqrt(B / (2 g))`` (Himeno 1981)."""
     return np.asarray(B44, float) / (rho * volume * B * B) * math.sqrt(B / (2.0 * g))
 
@@ -143,7 +144,7 @@ def lift_kappa(Cm, model: str = "thesis"):
     raise ValueError(f"kappa model must be 'thesis' or 'ikeda', got {model!r}")
 
 
-def lift_damping(U, L: float, d: float, B: float, Cm: float, OG: float, rho: float = 1025.0,
+def lift_damping(U, L: float, d: float, B: float, Cm: float, OG: float, rho: float = RHO,
                  kappa: str = "thesis"):
     """Hull lift roll damping (Ikeda; thesis eq 4.1.13-4.1.14), N m s.
 
@@ -166,7 +167,7 @@ def lift_damping(U, L: float, d: float, B: float, Cm: float, OG: float, rho: flo
 
 
 def friction_damping(omega, phi_a, U, L: float, B: float, d: float, Cb: float, OG: float,
-                     rho: float = 1025.0, nu: float = NU_SEAWATER, turbulent: bool = True):
+                     rho: float = RHO, nu: float = NU_SEAWATER, turbulent: bool = True):
     """Skin-friction roll damping, Kato's formula with Tamiya's speed correction
     (Himeno 1981; ITTC 7.5-02-07-04.5 sec 2.2.3), N m s::
 
@@ -376,7 +377,7 @@ def eddy_section_validity(beam, draft, sigma, OG, *, stations=None,
 
 
 def eddy_damping_sectional(omega, phi_a, beam, draft, sigma, OG, bilge_radius_m=None,
-                           rho: float = 1025.0, *, stations=None, warn: bool = True):
+                           rho: float = RHO, *, stations=None, warn: bool = True):
     """Zero-speed eddy-making roll damping per unit length of naked-hull sections
     (Ikeda, Himeno & Tanaka 1978; ITTC 7.5-02-07-04.5 sec 2.2.4), N m s / m::
 
@@ -423,7 +424,7 @@ def eddy_damping_sectional(omega, phi_a, beam, draft, sigma, OG, bilge_radius_m=
 
 
 def eddy_damping_sections(omega, phi_a, x, beam, draft, sigma, OG, bilge_radius_m=None,
-                          rho: float = 1025.0, *, warn: bool = True) -> float:
+                          rho: float = RHO, *, warn: bool = True) -> float:
     """Zero-speed eddy roll damping of the hull, N m s: :func:`eddy_damping_sectional`
     integrated over the section positions ``x`` (m) by the trapezoidal rule."""
     x = np.asarray(x, float)
@@ -439,7 +440,7 @@ def eddy_damping_sections(omega, phi_a, x, beam, draft, sigma, OG, bilge_radius_
 
 def bilge_keel_damping(omega, phi_a, B: float, d: float, sigma: float, OG: float,
                        keel: BilgeKeel, bilge_radius_m: float | None = None,
-                       rho: float = 1025.0) -> dict[str, float]:
+                       rho: float = RHO) -> dict[str, float]:
     """Roll damping of a pair of bilge keels at zero speed (Ikeda, Komatsu, Himeno & Tanaka
     1979; ITTC 7.5-02-07-04.5 sec 2.2.5.1), from the midship section (B, d, sigma), N m s.
 

@@ -11,6 +11,7 @@ import warnings
 import attrs
 import numpy as np
 
+from ...constants import RHO, G
 from .components import (
     NU_SEAWATER,
     BilgeKeel,
@@ -79,8 +80,8 @@ def ikeda_prediction(x, beam, draft, area, *, omega: float, phi_a: float, U: flo
                      L: float, OG: float, Cb: float | None = None, Cm: float | None = None,
                      B: float | None = None, d: float | None = None,
                      bilge_keel: BilgeKeel | None = None, bilge_radius_mid: float | None = None,
-                     B44_wave_zero: float | None = None, rho: float = 1025.0,
-                     g: float = 9.81, nu: float = NU_SEAWATER, kappa: str = "thesis",
+                     B44_wave_zero: float | None = None, rho: float = RHO,
+                     g: float = G, nu: float = NU_SEAWATER, kappa: str = "thesis",
                      turbulent_friction: bool = True) -> IkedaPrediction:
     """Roll damping of a hull without a decay test by Ikeda's component method
     (Ikeda, Himeno & Tanaka 1978; Himeno 1981; ITTC 7.5-02-07-04.5).

@@ -8,6 +8,7 @@ import warnings
 
 import numpy as np
 
+from ...constants import G
 from .components import HullParams, _nonneg, _pos, lift_damping
 
 __all__ = ["eddy_speed_factor", "wave_speed_factor", "speed_corrected_decay_coefficients"]
@@ -25,7 +26,7 @@ def eddy_speed_factor(omega, L: float, U):
     return k / (U * U + k)
 
 
-def wave_speed_factor(omega, U, d: float, g: float = 9.81):
+def wave_speed_factor(omega, U, d: float, g: float = G):
     """Ikeda's 3-D forward-speed correction of the wave (radiation) roll damping
     (thesis eq 4.1.9-4.1.12, Himeno 1981)::
 
