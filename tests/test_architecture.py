@@ -344,3 +344,31 @@ def test_coefficients_are_shared_by_content_not_identity():
     other = prepare(load_case(CASES / "box-ship.toml", [("loading.lcg", 20.5)]),
                     coefficients=True).coefficients()
     assert other is not one
+
+
+_LAYER0 = {"seakeep.schema", "seakeep.frames", "seakeep.environment", "seakeep.cache",
+           "seakeep.history", "seakeep.hookspecs", "seakeep.constants", "seakeep.units",
+           "seakeep.threads", "seakeep.io.atomic", "seakeep.io.jsonout"}
+_ABOVE_PHYSICS = ("seakeep.case", "seakeep.context", "seakeep.system", "seakeep.simulation",
+                  "seakeep.linear", "seakeep.stability", "seakeep.results", "seakeep.sweep",
+                  "seakeep.batch", "seakeep.ensemble", "seakeep.cli", "seakeep.assess",
+                  "seakeep.forces")
+_PHYSICS = ("seakeep.hydrostatics", "seakeep.hydro.", "seakeep.damping.", "seakeep.waves.",
+            "seakeep.hull.", "seakeep.post.", "seakeep.pressure_kernel")
+# built-in plugin classes that live beside their physics (layer 2, docs/architecture.md)
+_PLUGIN_MODULES = {"seakeep.hydro.providers", "seakeep.hull.readers", "seakeep.waves.models",
+                   "seakeep.hull.from_mesh"}
+
+
+def test_foundations_and_physics_import_downwards():
+    """docs/architecture.md: layer 0 imports only layer 0; the physics modules (layer 1)
+    import nothing of the case, the solved case, the lifecycle, the stepper or above."""
+    g = _import_graph(False)
+    for m in _LAYER0:
+        up = {d for d in g[m] if d not in _LAYER0 and d != "seakeep" and d != "seakeep.io"}
+        assert not up, (m, up)
+    physics = [m for m in g if m.startswith(_PHYSICS) and m not in _PLUGIN_MODULES]
+    assert len(physics) > 30 and _LAYER0 <= set(g)
+    for m in physics:
+        up = {d for d in g[m] if d.startswith(_ABOVE_PHYSICS)}
+        assert not up, (m, up)
