@@ -51,6 +51,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..jit import kernel_choice
 from ..schema import CaseError
 from .sectional import sectional_dataset, wave_source
 
@@ -278,6 +279,27 @@ def _wave_terms(fnodes, snodes, K, E=None):
     return flux_h, mean_h, flux_c, mean_c
 
 
+def _wave_influences(fnodes, srcs, K, cols, parts):
+    """The reference (numpy) wave parts of the influence matrices of :func:`frank_section`:
+    ``(flux, mean)``, each a pair (symmetric: own + mirror, antisymmetric: own - mirror) of
+    (nK, nfp, nsrc) arrays ``-2 h + 2 pi i c`` (h the standing part, c the regular part of
+    the wave term) over the source columns: hull panels, then lid panels.
+    :func:`seakeep.hydro.frank_kernel.wave_systems` is the compiled equivalent."""
+    Eo = _source_E(fnodes, K, mirror=False)
+    Em = _source_E(fnodes, K, mirror=True)
+    wave = [_wave_terms(fnodes, s, K, (Eo if k % 2 == 0 else Em)[:, :, cols[k]])
+            for k, s in enumerate(srcs)]
+    flux, mean = [], []
+    for sgn in (1.0, -1.0):
+        def comb(k, a, b, sgn=sgn):
+            return wave[a][k] + sgn * wave[b][k]
+        flux.append(np.concatenate([-2.0 * comb(0, a, b) + 2j * _PI * comb(2, a, b)
+                                    for a, b in parts], axis=-1))
+        mean.append(np.concatenate([-2.0 * comb(1, a, b) + 2j * _PI * comb(3, a, b)
+                                    for a, b in parts], axis=-1))
+    return flux, mean
+
+
 def _far_nodes(nodes, K):
     """``int exp(K zeta) exp(i K eta) ds`` over each segment (time-harmonic i), (nK, nseg)."""
     t = nodes.imag + 1j * nodes.real                      # zeta + i eta, linear along a panel
@@ -291,7 +313,8 @@ def _far_nodes(nodes, K):
 
 
 def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int | None = None,
-                  roll_reference_z: float = 0.0, potentials: bool = False) -> dict:
+                  roll_reference_z: float = 0.0, potentials: bool = False,
+                  kernel: str | None = None) -> dict:
     """Frank close-fit solution for one section (per unit velocity, per unit density).
 
     Parameters
@@ -312,6 +335,10 @@ def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int 
     potentials : bool
         also return the panels and the panel-mean radiation potentials (for the Haskind
         diffraction of :mod:`seakeep.hydro.haskind`).
+    kernel : {'numba', 'numpy'}, optional
+        the wave influences compiled (:mod:`seakeep.hydro.frank_kernel`) or by the numpy
+        reference path; default :func:`seakeep.jit.kernel_choice` (``$SEAKEEP_KERNEL``, else
+        numba).
 
     Returns
     -------
@@ -326,6 +353,7 @@ def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int 
         starboard half has the same heave and the opposite sway/roll potential).
     """
     y, z = panel_contour(y, z)
+    compiled = kernel_choice(kernel) == "numba"
     om = np.atleast_1d(np.asarray(omega, dtype=float))
     if om.ndim != 1 or not np.all(np.isfinite(om)) or np.any(om <= 0):
         raise ValueError("omega must be a 1-D array of finite frequencies > 0")
@@ -394,26 +422,27 @@ def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int 
     for w0 in range(0, om.size, _CHUNK):
         Kc = K[w0:w0 + _CHUNK]
         nw = Kc.size
-        Eo = _source_E(fnodes, Kc, mirror=False)
-        Em = _source_E(fnodes, Kc, mirror=True)
-        wave = [_wave_terms(fnodes, s, Kc, (Eo if k % 2 == 0 else Em)[:, :, cols[k]])
-                for k, s in enumerate(srcs)]
+        if compiled:
+            from .frank_kernel import wave_systems_compiled
+
+            wA, wpot = wave_systems_compiled(fnodes, nb, Kc, nsrc)
+        else:
+            wflux, wmean = _wave_influences(fnodes, srcs, Kc, cols, parts)
         far = [_far_nodes(s, Kc) for s in srcs]
-        for sgn, mlist in ((1.0, ("3",)), (-1.0, ("2", "4"))):
-            # source columns: hull panels (own + sgn * mirror), then lid panels
-            def comb(k, a, b, sgn=sgn, wave=wave):
-                return wave[a][k] + sgn * wave[b][k]
-            flux_w = np.concatenate([-2.0 * comb(0, a, b) + 2j * _PI * comb(2, a, b)
-                                     for a, b in parts], axis=-1)     # (nw, nfp, nsrc)
-            mean_w = np.concatenate([-2.0 * comb(1, a, b) + 2j * _PI * comb(3, a, b)
-                                     for a, b in parts], axis=-1)
-            A = np.empty((nw, nsrc, nsrc), dtype=complex)
-            A[:, :nb, :] = flux_w[:, body_f]
+        for sg, (sgn, mlist) in enumerate(((1.0, ("3",)), (-1.0, ("2", "4")))):
+            if compiled:
+                A, pot = wA[sg], wpot[sg]
+            else:
+                flux_w, mean_w = wflux[sg], wmean[sg]                  # (nw, nfp, nsrc)
+                A = np.empty((nw, nsrc, nsrc), dtype=complex)
+                A[:, :nb, :] = flux_w[:, body_f]
+                if lid:
+                    # interior side of the lid: phi_z = K phi - 2 pi sigma must vanish (mean
+                    # over the lid panel); the hull's Rankine parts cancel on z = 0
+                    A[:, nb:, :] = Kc[:, None, None] * mean_w[:, lid_f]
+                pot = mean_w[:, body_f].copy()
             A[:, :nb, :nb] += (Fown + sgn * Fmir)[None]
             if lid:
-                # interior side of the lid: phi_z = K phi - 2 pi sigma must vanish (mean over
-                # the lid panel); the hull's Rankine parts cancel on z = 0
-                A[:, nb:, :] = Kc[:, None, None] * mean_w[:, lid_f]
                 A[:, nb + np.arange(nl), nb + np.arange(nl)] -= 2.0 * _PI
             rhs = np.zeros((nsrc, len(mlist)))
             for jj, mj in enumerate(mlist):
@@ -424,7 +453,6 @@ def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int 
                 sv = np.linalg.svd(A, compute_uv=False)
                 res.setdefault("rcond_" + ("s" if sgn > 0 else "a"), []).append(
                     sv[:, -1] / sv[:, 0])
-            pot = mean_w[:, body_f].copy()
             pot[:, :, :nb] += (Mown + sgn * Mmir)[None]
             phi = np.einsum("wfs,wsm->wfm", pot, Q)                # panel-mean potentials
             if potentials:
@@ -449,7 +477,8 @@ def frank_section(y, z, omega, g: float = 9.81, *, lid: bool = True, n_lid: int 
 def frank_coefficients(x, contours: Sequence, omega, rho: float = 1025.0, g: float = 9.81, *,
                        n_panels: int | None = 40, irregular: str = "lid",
                        n_lid: int | None = None, energy_tol: float = 0.02,
-                       cond_drop: float = 0.8, potentials: bool = False):
+                       cond_drop: float = 0.8, potentials: bool = False,
+                       kernel: str | None = None):
     """Sectional added mass and damping by Frank's close-fit method.
 
     Parameters
@@ -488,6 +517,9 @@ def frank_coefficients(x, contours: Sequence, omega, rho: float = 1025.0, g: flo
         also return, per station, the :func:`frank_section` solution with its panels and
         panel potentials (None for a dry station), for the Haskind diffraction
         (:func:`seakeep.hydro.haskind.section_potentials`).
+    kernel : {'numba', 'numpy'}, optional
+        compiled wave influences or the numpy reference path (see :func:`frank_section`);
+        default ``$SEAKEEP_KERNEL``, else numba.
 
     Returns
     -------
@@ -534,7 +566,7 @@ def frank_coefficients(x, contours: Sequence, omega, rho: float = 1025.0, g: flo
         key = (y.tobytes(), z.tobytes())
         if key not in solved:
             solved[key] = frank_section(y, z, om, g, lid=(irregular == "lid"), n_lid=n_lid,
-                                        potentials=potentials)
+                                        potentials=potentials, kernel=kernel)
         sol = solved[key]
         per_station.append(sol)
         status.append("ok")

@@ -20,6 +20,7 @@ import xarray as xr
 from ..cache import BoundedCache, content_key
 from ..environment import Environment
 from ..hookspecs import hookimpl
+from ..jit import kernel_choice
 from ..schema import CaseError, Option, one_of, positive
 from ..waves.dispersion import wave_number
 from .haskind import (
@@ -93,8 +94,10 @@ class HydroCoefficients:
 
     def _solve_potentials(self, omega) -> SectionPotentials:
         contours, n_panels = self._panelled()
+        # the kernel in the key: SEAKEEP_KERNEL=numpy must compute the reference, not reuse
+        # the compiled path's result from the disk cache (they differ by round-off)
         key = content_key("potentials", [None if c is None else np.asarray(c) for c in contours],
-                          n_panels, omega, self.env.g)
+                          n_panels, omega, self.env.g, kernel_choice())
         return CACHE.get(key, lambda: section_potentials(contours, omega, self.env.g,
                                                          n_panels=n_panels))
 
@@ -224,6 +227,10 @@ class _SectionProvider:
 
         self.opts = validate_options(options or {}, self.options, prefix="coefficients")
 
+    def key_parts(self) -> tuple:
+        """What else the sections depend on, for the cache key."""
+        return ()
+
     def compute(self, ctx) -> HydroCoefficients:
         hull, eq = ctx.hull, ctx.equilibrium
         draught = ctx.particulars["draught"]
@@ -232,7 +239,7 @@ class _SectionProvider:
         # the sections about O do not depend on the CG height: loadings that differ only in
         # the CG (the SAFEDOR conditions) share one solution
         raw_key = content_key(self.name, hull_geometry(hull), float(draught), float(ctx.lcg),
-                              omega, ctx.env)
+                              omega, ctx.env, *self.key_parts())
         key = content_key(raw_key, float(eq.z_cg))
 
         def sections():
@@ -266,6 +273,10 @@ class LewisProvider(_SectionProvider):
 class FrankProvider(_SectionProvider):
     name = "frank"
     description = "strip coefficients by the Frank (1967) close-fit source method on the real sections"
+
+    def key_parts(self) -> tuple:
+        # compiled or reference path (seakeep.jit.kernel_choice): equal to round-off only
+        return (kernel_choice(),)
 
     def sections(self, x, hull, draught, beam, local_t, area, omega, env):
         from .frank import frank_coefficients
