@@ -17,12 +17,17 @@ the reference path (``numpy``: numpy pressure integration, interpolated memory c
   cache (the one-off compile), and in this process (loaded from the on-disk cache);
 - ``profile_run`` (numba path, a separate shorter run with timers): the share of the
   stepping CPU time in each force model and the rest (integrator, state, solve: the core),
-  and the same as microseconds per step.
+  and the same as microseconds per step;
+- ``frank_setup``: the ``frank`` provider's sectional coefficients and Haskind potentials
+  of the container hull (cases/container-a1.toml, the default case), no cache, with the
+  compiled wave-source kernel and with the numpy/scipy reference path, one after the other:
+  CPU seconds of each, their ratio, and the largest difference of a and b between the two
+  (relative to each coefficient's peak over omega).
 
 BLAS is held to one thread during the stepping (seakeep.threads), so the figures are one-core
 figures. Not a test: the numbers depend on the machine and its load (``loadavg`` is recorded).
 
-    python benchmarks/bench_speed.py [--duration 200] [--no-numpy] [--no-compile]
+    python benchmarks/bench_speed.py [--duration 200] [--no-numpy] [--no-compile] [--no-setup]
 """
 
 from __future__ import annotations
@@ -224,12 +229,67 @@ def _warm_up():
                    kernel="numba")
 
 
+SETUP_CASE = "cases/container-a1.toml"
+
+
+def frank_setup(kernels=("numba", "numpy")) -> dict:
+    """CPU time of the ``frank`` provider's set-up of the default case's hull (the sections it
+    solves, as :meth:`seakeep.hydro.providers.FrankProvider.sections` does, without the cache),
+    once per kernel in this process; the compiled kernel is loaded or compiled first."""
+    import warnings
+
+    from seakeep.case import load_case
+    from seakeep.context import condition_of
+    from seakeep.hydro.frank import frank_coefficients
+    from seakeep.hydro.providers import FrankProvider, frequency_grid
+    from seakeep.jit import compile_report
+    from seakeep.threads import blas_threads
+
+    case = load_case(ROOT / SETUP_CASE)
+    cond = condition_of(case)
+    hull, env = case.hull, case.environment
+    draught = cond.particulars["draught"]
+    beam, local_t, area = hull.section_at_draught(draught)
+    omega = frequency_grid(200.0, hull.beam, env.g)
+    x = hull.x - cond.lcg
+    box = [(np.array([0.0, 1.0, 1.0]), np.array([-1.0, -1.0, 0.0]))]
+    frank_coefficients([0.0], box, omega[:2], kernel="numba")   # compile or load the kernel
+    out = {"case": SETUP_CASE, "stations": int(hull.x.size), "frequencies": int(omega.size)}
+    results = {}
+    for kernel in kernels:
+        os.environ["SEAKEEP_KERNEL"] = kernel
+        with warnings.catch_warnings(), blas_threads(1):
+            warnings.simplefilter("ignore")  # the provider's note on its Lewis stations
+            w0, c0 = time.perf_counter(), time.process_time()
+            sec, _ = FrankProvider().sections(x, hull, draught, beam, local_t, area, omega, env)
+            cpu, wall = time.process_time() - c0, time.perf_counter() - w0
+        results[kernel] = sec
+        out[kernel] = {"cpu_s": round(cpu, 3), "wall_s": round(wall, 3)}
+    os.environ.pop("SEAKEEP_KERNEL", None)
+    if len(results) == 2:
+        out["speedup_cpu"] = round(out["numpy"]["cpu_s"] / out["numba"]["cpu_s"], 2)
+        a, b = results["numba"], results["numpy"]
+        worst = 0.0
+        for v in b.data_vars:
+            if v[0] in "ab" and b[v].ndim == 2:
+                ref = b[v].values
+                scale = np.maximum(np.abs(ref).max(axis=-1, keepdims=True), 1e-300)
+                worst = max(worst, float(np.max(np.abs(a[v].values - ref) / scale)))
+        out["max_rel_diff_a_b"] = float(f"{worst:.3g}")
+    first = compile_report().get("frank_wave_systems")
+    if first:
+        out["kernel_first_call"] = {"cpu_s": round(first["cpu_seconds"], 3),
+                                    "source": first["source"]}
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=200.0, help="simulated s per run")
     ap.add_argument("--no-numpy", action="store_true", help="skip the reference path")
     ap.add_argument("--no-compile", action="store_true", help="skip the cold-compile probe")
     ap.add_argument("--cases", default=",".join(CASES), help="comma-separated subset")
+    ap.add_argument("--no-setup", action="store_true", help="skip the frank set-up timing")
     args = ap.parse_args(argv)
     w_start = time.perf_counter()
     kernels = ["numba"] if args.no_numpy else ["numba", "numpy"]
@@ -268,6 +328,8 @@ def main(argv=None):
                                                               b["max_roll_deg"], rel_tol=1e-6,
                                                               abs_tol=1e-9)}
         report["cases"][name] = entry
+    if not args.no_setup:
+        report["frank_setup"] = frank_setup(kernels)
     report.setdefault("compile", {})["this_process"] = compile_report().get("pressure_loads")
     os.environ.pop("SEAKEEP_KERNEL", None)
     report["machine"]["loadavg_end"] = [round(v, 2) for v in os.getloadavg()]

@@ -1,8 +1,10 @@
 """Numba set-up shared by the compiled kernels: choice of kernel, on-disk cache, compile time.
 
 The compiled kernels are the default; the plain numpy implementations they replace stay as the
-reference (tests compare the two). ``SEAKEEP_KERNEL=numpy`` in the environment selects the
-reference everywhere a case file does not choose explicitly (``[forces.fk] kernel = ...``).
+reference (tests compare the two): the pressure integration (:mod:`seakeep.pressure_kernel`)
+and the wave influences of the Frank sections (:mod:`seakeep.hydro.frank_kernel`).
+``SEAKEEP_KERNEL=numpy`` in the environment selects the reference everywhere a case file does
+not choose explicitly (``[forces.fk] kernel = ...``).
 
 Compiled machine code is cached on disk (numba ``cache=True``) so that only the very first run
 on a machine pays the compile. Numba writes the cache next to the package; in a read-only
