@@ -2,29 +2,33 @@
 
 The same closed-form panel influences as :func:`seakeep.hydro.frank._source_E` and
 :func:`seakeep.hydro.frank._wave_terms` (docs/theory.md §4.1), in one pass per frequency over
-the node pairs: the node tables ``F1 = E + ln u``, ``G1 = (i/K) F1 + u ln u - u``,
-``X = exp(-iKu)`` and ``(i/K) X`` of a chunk stay small (nodes x nodes), their second
-differences over the panel ends go straight into the influence matrices of the symmetric and
-the antisymmetric problem, so none of the (frequencies, nodes, nodes) temporaries of the numpy
-path is built.
+the node pairs: small node tables (nodes x nodes) of the parts of ``F1 = E + ln u`` whose
+second differences over the panel ends do not vanish (see :func:`_node_entry`), and those
+differences written straight into the rows of the systems of the symmetric and the
+antisymmetric problem, so none of the (frequencies, nodes, nodes) temporaries of the numpy
+path is built. Written that way the tables are O(s^2) remainders rather than O(ln K) values
+that cancel, which keeps the mean potentials accurate at the lowest frequencies, where the
+numpy path loses up to ~1e-16/K^2 of them (1e-6 at K = 2.5e-5 1/m).
 
 The exponential integral is :func:`scaled_e1`, ``exp(s) E1(s)`` written out here (scipy's
 ``exp1`` is a library call per element and was most of the set-up time):
 
-- ``|s| + Re s < 3`` and ``|s| < 50`` (a parabola around the negative real axis, the whole
-  of ``|s| < 1.5``): the convergent series ``E1(s) = -gamma - ln s - sum_k (-s)^k/(k k!)``
+- ``|s| + Re s < 4`` and ``|s| <= 50`` (a parabola around the negative real axis, the whole
+  of ``|s| < 2``): the convergent series ``E1(s) = -gamma - ln s - sum_k (-s)^k/(k k!)``
   (DLMF 6.6.2). Its terms grow to about ``exp(|s|)`` while the sum is about
-  ``exp(-Re s)/|s|``: the cancellation factor ``exp(|s| + Re s)`` stays below 20;
-- ``|s| > 50`` elsewhere: the asymptotic series ``sum_n (-1)^n n!/s^(n+1)`` (DLMF 6.12.1),
-  summed to its smallest term (below ``50!/50^50 ~ 1e-21`` relative);
+  ``exp(-Re s)/|s|``: the cancellation factor ``exp(|s| + Re s)`` stays below 55;
+- ``|s| > 50``: the asymptotic series ``sum_n (-1)^n n!/s^(n+1)`` (DLMF 6.12.1), summed to
+  its smallest term (below ``50!/50^50 ~ 1e-21`` relative; on the negative real axis it
+  leaves out ``-+ i pi exp(s)``, below 1e-20 of the value there, as the reference does);
 - the rest: the continued fraction ``exp(s) E1(s) = 1/(s+1- 1/(s+3- 4/(s+5- ...)))``
   (DLMF 6.9.1, even contraction), evaluated bottom-up with a depth from its convergence rate:
   the error falls like ``exp(-4 sqrt(n) Re sqrt(s))`` and ``Re sqrt(s) = sqrt((|s| + Re s)/2)``,
   which is why the series takes the region where ``|s| + Re s`` is small.
 
-On the negative real axis the sign of a zero imaginary part selects the side of the branch
-cut (``ln s`` from ``atan2``), as for scipy's ``exp1`` that the reference path calls.
-The numpy implementation remains the reference (``SEAKEEP_KERNEL=numpy``, see
+Against 40-digit values it is within 4e-15 over the closed left half plane (scipy's ``exp1``
+within 5e-15). On the negative real axis the sign of a zero imaginary part selects the side
+of the branch cut (``ln s`` from ``atan2``), as for scipy's ``exp1`` that the reference path
+calls. The numpy implementation remains the reference (``SEAKEEP_KERNEL=numpy``, see
 :mod:`seakeep.jit`); ``tests/test_frank_kernel.py`` compares the two.
 """
 
@@ -181,7 +185,7 @@ def _node_entry(ur, ui, au, lr, li, K, lnK):
     c0r, c0i = -_EULER - lnK, -0.5 * math.pi
     if r + sx < _SERIES_PARABOLA and r <= _ASYMPTOTIC_R:
         ar, ai, br, bi = _series_sums(sx, sy)
-        if r >= 1.0:
+        if not sx * sx + sy * sy < 1.0:                  # the test _series_sums makes
             br, bi = xr - 1.0 - sx, xi - sy
         dr, di = c0r - lr, c0i - li                      # (c0 - ln u) B
         rr = dr * br - di * bi
