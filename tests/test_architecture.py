@@ -3,6 +3,7 @@ options of every plugin validated by the core, unique plugin names, built-ins wi
 entry points, linearised damping in the RAO, content-keyed bounded caches."""
 
 import ast
+import functools
 import math
 from pathlib import Path
 
@@ -76,6 +77,7 @@ def test_both_coefficient_types_implement_the_protocol(box_ctx):
 # ------------------------------------------------------------------ imports
 
 
+@functools.lru_cache(maxsize=2)  # parsed once per session, read by several tests
 def _import_graph(top_level_only: bool) -> dict:
     mods = {}
     for p in SRC.rglob("*.py"):
