@@ -127,28 +127,143 @@ def test_kernel_below_sea_bed_is_an_error(container):
         pressure_loads(mesh, (0.0, 0.0, z_cg), np.eye(3), env, waves, 0.0, kernel="numba")
 
 
-def test_polynomial_cos_and_exp():
-    """The kernel's cos and exp against the C library's (via numpy): within 1 unit in the last
-    place of 1 for cos on [-pi, pi] (the reduced phases it is called with), within 2 ulp
-    relative for exp on [ln 1e-300, 40] (the clipped arguments)."""
-    from seakeep.pressure_kernel import cos_poly, exp_poly, nb
+ULP1 = 2.0**-52  # one unit in the last place of 1
+
+
+def _apply(f):
+    from seakeep.pressure_kernel import nb
 
     @nb.njit
-    def apply(f, x):
+    def apply(x):
         out = np.empty_like(x)
         for i in range(x.size):
             out[i] = f(x[i])
         return out
 
+    return apply
+
+
+def test_polynomial_cos():
+    """The kernel's cos (one Cody-Waite reduction by pi and one even minimax polynomial, not
+    the library's) against the C library's via numpy, which reduces exactly: within 2 units in
+    the last place of 1, absolute (measured 1.4), over the phases ``k X + omega t + eps`` the
+    kernel is called with, unreduced: |theta| up to 1e5 rad (X ~ 50 km after 3 h at 9 knots,
+    k up to 2 rad/m), and at the worst points, next to odd multiples of pi/2 (|r| = pi/2, where
+    the polynomial's terms cancel most)."""
+    from seakeep.pressure_kernel import cos_poly
+
+    cos = _apply(cos_poly)
     rng = np.random.default_rng(3)
-    x = np.concatenate([rng.uniform(-math.pi, math.pi, 200_000),
-                        np.array([-math.pi, -math.pi / 2, 0.0, math.pi / 4, math.pi / 2, math.pi]),
-                        math.pi / 2 + rng.uniform(-1e-8, 1e-8, 1000)])
-    assert np.abs(apply(cos_poly, x) - np.cos(x)).max() <= 2.3e-16
-    xe = np.concatenate([rng.uniform(math.log(1e-300), 40.0, 200_000), rng.uniform(-3, 3, 10_000),
-                         np.array([0.0, 1.0, -1.0, 40.0, math.log(1e-300)])])
-    ref = np.exp(xe)
-    assert np.abs(apply(exp_poly, xe) / ref - 1.0).max() <= 4.5e-16
+    edges = np.arange(-60000, 60001) * (math.pi / 2)
+    x = np.concatenate([rng.uniform(-math.pi, math.pi, 300_000),
+                        rng.uniform(-1e5, 1e5, 300_000),
+                        edges + rng.uniform(-1e-9, 1e-9, edges.size),
+                        np.array([-math.pi, -math.pi / 2, 0.0, math.pi / 4, math.pi / 2, math.pi,
+                                  1e5, -1e5, 2.0**20 * math.pi])])
+    err = np.abs(cos(x) - np.cos(x))
+    assert err.max() <= 2 * ULP1, err.max() / ULP1
+    # the reduction keeps the rounding small on average too (no drift with the phase)
+    assert np.sqrt(np.mean(err**2)) < 0.5 * ULP1
+
+
+def test_polynomial_exp():
+    """The kernel's exp (reduction by ln 2, degree-11 minimax polynomial, 2^n added to the
+    exponent bits) against the C library's via numpy: within 2 ulp relative (measured 1) over
+    the clipped arguments [ln 1e-300, 40] and the range k Z of a hull (|k Z| < 10)."""
+    from seakeep.pressure_kernel import exp_poly
+
+    exp = _apply(exp_poly)
+    rng = np.random.default_rng(4)
+    x = np.concatenate([rng.uniform(math.log(1e-300), 40.0, 300_000),
+                        rng.uniform(-10.0, 3.0, 300_000),
+                        (np.arange(-997, 58) + 0.5) * math.log(2.0),  # reduction edges
+                        np.array([0.0, 1.0, -1.0, 40.0, math.log(1e-300)])])
+    rel = np.abs(exp(x) / np.exp(x) - 1.0)
+    assert rel.max() <= 2 * ULP1, rel.max() / ULP1
+
+
+def _earth(mesh, pose, z_cg):
+    dz, heel, trim, yaw = pose
+    R = rotation_matrix(math.radians(heel), math.radians(trim), math.radians(yaw))
+    pos = np.array([12.0, -3.0, z_cg + dz])
+    return R, pos, mesh.vertices @ R.T + pos
+
+
+@pytest.mark.parametrize("pose", list(POSES))
+def test_dry_skip_is_exact(container, pose):
+    """Many components: the kernel first proves vertices dry (a Taylor bound on the elevation
+    over each group of nearby x) and leaves out those in no cut triangle. Proven, not guessed:
+    the loads are bit for bit those of the kernel evaluating every vertex, for deep and finite
+    depth, with and without stretching; every vertex left out is dry in the numpy reference
+    too, with all its triangles; and the skip is not idle (the container's topsides above the
+    crests, a quarter of the hull or more, are left out)."""
+    import seakeep.pressure_kernel as pk
+
+    mesh, z_cg = container
+    R, pos, pts = _earth(mesh, POSES[pose], z_cg)
+    deep30 = _seas(30.0)["jonswap-200"]
+    for waves, env, stretching in ((SEAS["jonswap-200"], ENV, False),
+                                   (SEAS["jonswap-200"], ENV, True),
+                                   (deep30, Environment(depth=30.0), False)):
+        for t in (0.0, 1234.5):
+            a = pk.pressure_loads_compiled(mesh, pos, R, env, waves, t, stretching)
+            b = pk.pressure_loads_compiled(mesh, pos, R, env, waves, t, stretching,
+                                           dry_skip=False)
+            np.testing.assert_array_equal(a, b)
+    waves = SEAS["jonswap-200"]
+    W = waves.packed
+    nv = len(mesh.vertices)
+    for t in (0.0, 345.6, 1234.5):
+        off = np.remainder(W[:, 4] * t + W[:, 5], 2 * math.pi)
+        need = np.empty(nv, np.uint8)
+        n = pk._dry_skip(np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 2]),
+                         mesh.packed_triangles, W, off, mesh.packed_vertex_order,
+                         mesh.packed_group_start, need)
+        assert n == need.sum() and n < 0.75 * nv, (n, nv)
+        zeta = waves.elevation(pts[:, 0], t)
+        dry = zeta < pts[:, 2]
+        left_out = need == 0
+        assert np.all(dry[left_out])
+        assert np.all(dry[mesh.triangles[left_out[mesh.triangles].any(axis=1)]])
+
+
+def test_dry_skip_random_poses(container):
+    """The bound holds in steep short seas and large motions too: 40 random poses and times
+    (heel to 40 deg, trim to 6 deg, yaw to 90 deg, heave +-3 m) in a 60-component sea of
+    periods 3-8 s; loads with and without the skip are bit for bit equal."""
+    import seakeep.pressure_kernel as pk
+
+    mesh, z_cg = container
+    rng = np.random.default_rng(11)
+    n = 60
+    waves = WaveField.from_frequencies(rng.uniform(0.05, 0.6, n),
+                                       2 * math.pi / rng.uniform(3.0, 8.0, n),
+                                       rng.uniform(0, 2 * math.pi, n))
+    for _ in range(40):
+        pose = (rng.uniform(-3, 3), rng.uniform(-40, 40), rng.uniform(-6, 6),
+                rng.uniform(-90, 90))
+        R, pos, _ = _earth(mesh, pose, z_cg)
+        t = rng.uniform(0, 1e4)
+        a = pk.pressure_loads_compiled(mesh, pos, R, ENV, waves, t)
+        b = pk.pressure_loads_compiled(mesh, pos, R, ENV, waves, t, dry_skip=False)
+        np.testing.assert_array_equal(a, b)
+
+
+def test_x_groups(container):
+    """The groups of nearby x the skip bounds the elevation over: sorted, each within 0.5 m of
+    x, all vertices once; the sectional container (41 stations) gives one group a station."""
+    from seakeep.hull.mesh import x_groups
+
+    mesh, _ = container
+    order, start = mesh.packed_vertex_order, mesh.packed_group_start
+    x = mesh.vertices[:, 0]
+    assert sorted(order) == list(range(len(x))) and start[0] == 0 and start[-1] == len(x)
+    for g in range(len(start) - 1):
+        xg = x[order[start[g]:start[g + 1]]]
+        assert xg.size and xg.max() - xg.min() <= 0.5
+    assert len(start) - 1 == np.unique(x).size == 41
+    o, s = x_groups(np.array([0.0, 2.0, 0.1, 0.7, 0.2]))
+    assert o.tolist() == [0, 2, 4, 3, 1] and s.tolist() == [0, 3, 4, 5]
 
 
 def _box_run(box_case, kernel, waves):

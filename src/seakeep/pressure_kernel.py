@@ -2,8 +2,16 @@
 
 The same integration as :func:`seakeep.hydrostatics.pressure_loads` (docs/theory.md §3.2 and
 §3.5; thesis eq 4.1.1-4.1.6) with the linear wave field of :mod:`seakeep.waves.field`
-(docs/theory.md §2, eq 2.1.1) evaluated inside the loop, in two passes over the hull:
+(docs/theory.md §2, eq 2.1.1) evaluated inside the loop, in passes over the hull:
 
+0. with many wave components (``_SKIP_MIN`` or more), the vertices that are certainly dry
+   and belong to no triangle cut by the surface are found first (:func:`_dry_skip`): over
+   each group of vertices of nearby x (a station of a sectional hull,
+   :func:`seakeep.hull.mesh.x_groups`) the long-crested elevation ``zeta(X)`` is bounded by
+   Taylor's theorem from its value and slope at the group's centre. Nothing of those
+   vertices is used (a dry vertex has zero pressure; only cut triangles read the pressure of
+   dry vertices), so leaving out their waves changes no bit of the result. On a ship's
+   topsides this is 40-45 % of the vertices;
 1. vertices, in blocks that stay in the L1 cache: earth-frame position, wave elevation
    ``zeta = sum a cos(theta)`` and pressure ``p = -rho g Z + rho g sum a Fc(Z) cos(theta)``, and
    the load of every triangle fully under water through the precomputed per-vertex weights
@@ -13,12 +21,22 @@ The same integration as :func:`seakeep.hydrostatics.pressure_loads` (docs/theory
 
 Numpy's float64 ``cos`` and ``exp`` are scalar library calls on this build, and they are the
 whole cost in an irregular sea (one of each per component and vertex). Here they are
-branch-free polynomials (fdlibm's minimax kernels for cos/sin after a Cody-Waite reduction by
-pi/2; a degree-13 Taylor polynomial for exp after reduction by ln 2), which the compiler turns
-into SIMD code; both are within 1-2 units in the last place of the library functions. The
-numpy implementation remains the reference; ``tests/test_fk_kernel.py`` compares the two.
-"""
+branch-free polynomials that the compiler turns into SIMD code (512-bit on AVX-512, see
+:mod:`seakeep.jit`; the arithmetic is the same at any width):
 
+- ``cos_poly``: one Cody-Waite reduction of the phase by pi (exact: the high part of pi has
+  33 bits), ``cos x = (-1)^n cos r`` with |r| <= pi/2, ``cos r`` one even minimax polynomial
+  of degree 16 (Remez, 3.9e-18), the sign an exclusive or of n's parity bit; within 2 ulp of 1
+  absolute (measured 1.4) of the exactly reduced library cos for phases up to 1e5 rad. It
+  replaces the reduction by 2 pi of ``WaveField._theta`` (whose rounding, ~1e-16 |theta|,
+  it does not share: the difference is of that order, 1e-13 rad at 1000 rad);
+- ``exp_poly``: reduction by ln 2 (fdlibm's split), a degree-11 minimax polynomial (Remez,
+  3.0e-18 relative), 2^n added to the exponent bits; within 2 ulp (measured 1).
+
+The numpy implementation remains the reference; ``tests/test_fk_kernel.py`` compares the two
+(1e-12 relative on forces and moments), checks cos and exp against numpy's and the skip bit
+for bit against the kernel evaluating every vertex.
+"""
 from __future__ import annotations
 
 import math
@@ -33,24 +51,30 @@ __all__ = ["cos_poly", "exp_poly", "wave_arrays", "pressure_loads_compiled"]
 
 # ------------------------------------------------------------------ elementary functions
 
-_INV_TWO_PI = 1.0 / (2.0 * math.pi)
 _TWO_PI = 2.0 * math.pi
 # 1.5 * 2^52: adding and subtracting it rounds a double of magnitude < 2^51 to the nearest
-# integer, ties to even (= np.rint), in two vectorisable additions
+# integer, ties to even (= np.rint), in two vectorisable additions; the integer is also in the
+# low bits of the sum, so its parity and its exponent use need no float-to-int conversion
 _ROUND = 6755399441055744.0
-_TWO_OVER_PI = 2.0 / math.pi
-# pi/2 = _PIO2_1 + _PIO2_1T to ~2e-27; _PIO2_1 has 33 bits, so n * _PIO2_1 is exact (fdlibm)
-_PIO2_1 = 1.57079632673412561417e00
-_PIO2_1T = 6.07710050650619224932e-11
-# fdlibm __kernel_cos / __kernel_sin minimax coefficients on [-pi/4, pi/4]
-_C1, _C2, _C3 = 4.16666666666666019037e-02, -1.38888888888741095749e-03, 2.48015872894767294178e-05
-_C4, _C5, _C6 = -2.75573143513906633035e-07, 2.08757232129817482790e-09, -1.13596475577881948265e-11
-_S1, _S2, _S3 = -1.66666666666666324348e-01, 8.33333333332248946124e-03, -1.98412698298579493134e-04
-_S4, _S5, _S6 = 2.75573137070700676789e-06, -2.50507602534068634195e-08, 1.58969099521155010221e-10
+_ROUND_BITS = 0x4338000000000000  # the bits of _ROUND
+_INV_PI = 1.0 / math.pi
+# pi = _PI_1 + _PI_1T to ~1e-26 (twice fdlibm's pio2_1, pio2_1t): _PI_1 has 33 significant
+# bits, so n * _PI_1 is exact for |n| < 2^20 and x - n * _PI_1 is exact (Sterbenz)
+_PI_1 = 3.14159265346825122834e00
+_PI_1T = 1.21542010130123844986e-10
+# minimax polynomial in z = r^2 for cos(r) on |r| <= pi/2 (Remez, absolute error 3.9e-18,
+# below the rounding of the evaluation)
+_CZ = (1.0, -0.4999999999999997, 0.04166666666666389, -0.0013888888888773173,
+       2.480158727744384e-05, -2.755731639352471e-07, 2.087656195957146e-09,
+       -1.1462904884283374e-11, 4.609007209279446e-14)
 # ln 2 = _LN2_HI + _LN2_LO; _LN2_HI has trailing zero bits, so n * _LN2_HI is exact (fdlibm)
 _LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10
 _INV_LN2 = 1.0 / math.log(2.0)
-_INV_FACT = tuple(1.0 / math.factorial(i) for i in range(14))
+# minimax polynomial for exp(r) on |r| <= ln(2)/2 (Remez, relative error 3.0e-18)
+_EC = (1.0, 1.0, 0.5000000000000018, 0.16666666666666172, 0.04166666666649057,
+       0.008333333333557152, 0.0013888888951738238, 0.00019841269437640514,
+       2.480148603102574e-05, 2.7557617798061317e-06, 2.7632456881783877e-07,
+       2.499588384551994e-08)
 # exp arguments are kept where 2^n is a normal number: below ln(1e-300) the true value is
 # negligible against any pressure (and the finite-depth factor floors it there anyway)
 _EXP_LO = math.log(1e-300)
@@ -58,61 +82,59 @@ _EXP_CAP = 40.0  # as seakeep.waves.field._EXP_CAP
 _TINY = 1e-300  # as seakeep.waves.field._TINY
 
 
-@nb.extending.intrinsic
-def _int_bits_as_float(typingctx, i):
-    """Reinterpret the bits of an int64 as a float64 (to build 2^n for exp)."""
-    sig = nb.types.float64(nb.types.int64)
+def _bitcast(source, target):
+    """A compiled function reinterpreting the 64 bits of a ``source`` value as ``target``."""
 
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], context.get_value_type(nb.types.float64))
+    @nb.extending.intrinsic
+    def cast(typingctx, x):
+        def codegen(context, builder, signature, args):
+            return builder.bitcast(args[0], context.get_value_type(target))
 
-    return sig, codegen
+        return target(source), codegen
+
+    return cast
+
+
+#: int64 bits as float64 (2^n for exp, the sign of cos) and back (the integer in x + _ROUND)
+_int_bits_as_float = _bitcast(nb.types.int64, nb.types.float64)
+_float_bits_as_int = _bitcast(nb.types.float64, nb.types.int64)
+
+
+@nb.njit(cache=True, fastmath={"contract"}, inline="always")
+def _horner(c, x):
+    """``c[0] + x (c[1] + x (c[2] + ...))`` (the loop over the constant tuple unrolls)."""
+    p = c[len(c) - 1]
+    for i in range(len(c) - 2, -1, -1):
+        p = c[i] + x * p
+    return p
 
 
 @nb.njit(cache=True, fastmath={"contract"})
 def cos_poly(x):
-    """cos(x) for |x| <= ~4 (the callers pass phases reduced to [-pi, pi]), branch-free."""
-    n = (x * _TWO_OVER_PI + _ROUND) - _ROUND
-    r = (x - n * _PIO2_1) - n * _PIO2_1T
-    z = r * r
-    cr = z * (_C1 + z * (_C2 + z * (_C3 + z * (_C4 + z * (_C5 + z * _C6)))))
-    hz = 0.5 * z
-    w = 1.0 - hz
-    c = w + (((1.0 - w) - hz) + z * cr)
-    s = r + r * z * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))
-    q = np.int64(n)
-    v = s if (q & 1) else c
-    return -v if ((q + 1) & 2) else v
+    """cos(x) for |x| < 2^20 pi (any wave phase), branch-free.
 
-
-@nb.njit(cache=True, fastmath={"contract"})
-def _phase_cos(th):
-    """cos of a phase after its reduction to [-pi, pi], as in WaveField._theta."""
-    th = th - ((th * _INV_TWO_PI + _ROUND) - _ROUND) * _TWO_PI
-    return cos_poly(th)
+    One reduction by pi, ``x = n pi + r`` with |r| <= pi/2 (Cody-Waite, exact), then
+    ``cos x = (-1)^n cos r`` with one even polynomial in r: the sign flip is an exclusive or of
+    the parity bit of n (held in ``x/pi + _ROUND``) into the sign bit.
+    """
+    t = x * _INV_PI + _ROUND
+    n = t - _ROUND
+    r = (x - n * _PI_1) - n * _PI_1T
+    p = _horner(_CZ, r * r)
+    return _int_bits_as_float(_float_bits_as_int(p) ^ (_float_bits_as_int(t) << 63))
 
 
 @nb.njit(cache=True, fastmath={"contract"})
 def exp_poly(x):
     """exp(x) for ln(1e-300) <= x <= 700, branch-free (callers clip the argument)."""
-    n = (x * _INV_LN2 + _ROUND) - _ROUND
+    t = x * _INV_LN2 + _ROUND
+    n = t - _ROUND
     r = (x - n * _LN2_HI) - n * _LN2_LO
-    f = _INV_FACT
-    p = f[13]
-    p = f[12] + r * p
-    p = f[11] + r * p
-    p = f[10] + r * p
-    p = f[9] + r * p
-    p = f[8] + r * p
-    p = f[7] + r * p
-    p = f[6] + r * p
-    p = f[5] + r * p
-    p = f[4] + r * p
-    p = f[3] + r * p
-    p = f[2] + r * p
-    p = 1.0 + r * p
-    p = 1.0 + r * p
-    return p * _int_bits_as_float((np.int64(n) + 1023) << 52)
+    p = _horner(_EC, r)
+    # p 2^n, exactly, by adding n to the exponent of p (0.7 < p < 1.5 and n >= -997 keep it
+    # normal): n is in the low bits of t, and shifting t's bits by 52 leaves n << 52 alone
+    # (_ROUND's own bits shift out)
+    return _int_bits_as_float(_float_bits_as_int(p) + (_float_bits_as_int(t) << 52))
 
 
 # ------------------------------------------------------------------ the kernel
@@ -128,7 +150,7 @@ def _components(n, X, Zp, zeta, pf, k, a, ga, c, o, deep):
     always.
     """
     for i in range(n):
-        C = _phase_cos(k * X[i] + o)
+        C = cos_poly(k * X[i] + o)
         zeta[i] += a * C
         E = exp_poly(max(min(k * Zp[i], _EXP_CAP), _EXP_LO))
         if not deep:
@@ -136,7 +158,10 @@ def _components(n, X, Zp, zeta, pf, k, a, ga, c, o, deep):
             E = E + c / E
         pf[i] += ga * (E * C)
 
+
 _BLOCK = 256  # vertices per block: the block's working arrays stay in the L1 cache
+#: from this many components on, the vertices certainly dry are found first (see _dry_skip)
+_SKIP_MIN = 8
 
 
 @nb.njit(cache=True, fastmath={"contract", "reassoc"})
@@ -150,16 +175,84 @@ def _weighted_sums(pw, VWT, sums):
 
 
 @nb.njit(cache=True, fastmath={"contract"})
-def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, out):
+def _dry_skip(Xe, Ze, T, W, off, order, gstart, need):
+    """Mark in ``need`` the vertices whose wave elevation and pressure the kernel must compute;
+    return how many. The others are certainly dry and touch no triangle that is cut by the
+    surface, so nothing of them is used (their pressure counts as zero either way).
+
+    The vertices are in groups of nearby body x (``order``, ``gstart``); in the earth frame a
+    group spans ``Xc +- d``. A long-crested elevation depends on X alone, and Taylor's theorem
+    bounds it over the group: ``zeta(X) <= zeta(Xc) + d |zeta'(Xc)| + d^2/2 sum a k^2``
+    (``|zeta''| <= sum a k^2``). A vertex higher than that bound plus a margin far above the
+    rounding of any computed elevation is dry in exact arithmetic, in the kernel and in the
+    reference; a vertex is needed unless all its triangles have only such vertices.
+    """
+    nv = Xe.size
+    ng = gstart.size - 1
+    nc = W.shape[0]
+    Xc = np.empty(ng)
+    dX = np.empty(ng)
+    xabs = 0.0
+    for g in range(ng):
+        lo = math.inf
+        hi = -math.inf
+        for q in range(gstart[g], gstart[g + 1]):
+            x = Xe[order[q]]
+            lo = min(lo, x)
+            hi = max(hi, x)
+        Xc[g] = 0.5 * (lo + hi)
+        dX[g] = 0.5 * (hi - lo) * (1.0 + 1e-12) + 1e-9  # covers the rounding of Xc
+        xabs = max(xabs, abs(lo), abs(hi))
+    zc = np.zeros(ng)
+    zs = np.zeros(ng)
+    s0 = 0.0
+    s1 = 0.0
+    s2 = 0.0
+    for j in range(nc):
+        k, a, o = W[j, 0], W[j, 1], off[j]
+        ak = a * k
+        s0 += a
+        s1 += ak
+        s2 += ak * k
+        for g in range(ng):
+            th = k * Xc[g] + o
+            zc[g] += a * cos_poly(th)
+            zs[g] += ak * cos_poly(th - 0.5 * math.pi)  # sin(th)
+    # computed elevations carry rounding of the phases (~1e-16 |k X| rad) and of the sums
+    margin = 1e-6 * (1.0 + s0) + 1e-12 * s1 * xabs
+    cd = np.empty(nv, np.uint8)
+    for g in range(ng):
+        d = dX[g]
+        top = zc[g] + d * abs(zs[g]) + 0.5 * d * d * s2 + margin
+        for q in range(gstart[g], gstart[g + 1]):
+            i = order[q]
+            cd[i] = Ze[i] > top
+    for i in range(nv):
+        need[i] = 0
+    for tr in range(T.shape[0]):
+        i0, i1, i2 = T[tr, 0], T[tr, 1], T[tr, 2]
+        m = 1 - (cd[i0] & cd[i1] & cd[i2])
+        need[i0] |= m
+        need[i1] |= m
+        need[i2] |= m
+    count = 0
+    for i in range(nv):
+        count += need[i]
+    return count
+
+
+@nb.njit(cache=True, fastmath={"contract"})
+def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstart, out):
     """Force and moment of the total pressure on the wetted hull into ``out[:6]``.
 
     VT (3, nv) body-frame vertices (rows x, y, z); VWT (6, nv) per-vertex force and moment
     weights; T (nt, 3) triangles; TW (nt, 15) per-triangle area vector, moment sum and
     per-corner moment vectors; W (nc, 6) wave components ``k, a, g a/(1+c), c, omega, phase``;
     R body-to-earth rotation; pos CG; the result is in the frame ``Q R`` (``Q`` = identity:
-    earth frame); rg = -rho g; flags: 1 deep water, 4 Wheeler stretching. Returns 0, or 1 when
-    a vertex is below the sea bed, 2 when a trough reaches the sea bed (stretching); the caller
-    raises.
+    earth frame); rg = -rho g; flags: 1 deep water, 4 Wheeler stretching, 8 no dry skip;
+    order, gstart the vertex groups of nearby x (:func:`vertex_groups`). Returns 0, or 1 when
+    a vertex is below the sea bed, 2 when a trough reaches the sea bed (stretching); the
+    caller raises.
     """
     nv = VT.shape[1]
     nc = W.shape[0]
@@ -182,25 +275,62 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, out):
     # scalars, so that the compiler need not reload them after every store to an array
     r00, r01, r02, px = R[0, 0], R[0, 1], R[0, 2], pos[0]
     r20, r21, r22, pz = R[2, 0], R[2, 1], R[2, 2], pos[2]
-    for blk in range(0, nv, _BLOCK):
-        nb_ = min(_BLOCK, nv - blk)
-        for i in range(nb_):
-            v0, v1, v2 = VT[0, blk + i], VT[1, blk + i], VT[2, blk + i]
-            X[i] = v0 * r00 + v1 * r01 + v2 * r02 + px
-            Z[i] = v0 * r20 + v1 * r21 + v2 * r22 + pz
-            zeta[i] = 0.0
-            pf[i] = 0.0
-        if nc:
-            if not deep:
+    # many components: first find the vertices certainly dry and in no cut triangle (not with
+    # finite-depth stretching, whose trough check needs every elevation); their pressure is
+    # not used, so the wave sums run over the others only (idx) and the result is the same
+    skip = (nc >= _SKIP_MIN and (flags & 8) == 0 and gstart.size > 1
+            and (deep or not stretch))
+    if skip:
+        Xe = np.empty(nv)
+        Ze = np.empty(nv)
+        for i in range(nv):
+            v0, v1, v2 = VT[0, i], VT[1, i], VT[2, i]
+            Xe[i] = v0 * r00 + v1 * r01 + v2 * r02 + px
+            Ze[i] = v0 * r20 + v1 * r21 + v2 * r22 + pz
+        if not deep:
+            for i in range(nv):
+                if Ze[i] < bed:
+                    status = 1
+        need = np.empty(nv, np.uint8)
+        nn = _dry_skip(Xe, Ze, T, W, off, order, gstart, need)
+        idx = np.empty(nv, np.int64)
+        q = 0
+        for i in range(nv):  # branch-free compaction; the skipped keep these values
+            idx[q] = i
+            q += need[i]
+            h[i] = -1.0
+            p[i] = 0.0
+            pw[i] = 0.0
+            wet[i] = 0
+    else:
+        nn = nv
+        Xe = Ze = X  # not used
+        idx = np.empty(0, np.int64)
+    for blk in range(0, nn, _BLOCK):
+        nb_ = min(_BLOCK, nn - blk)
+        if skip:
+            for i in range(nb_):
+                X[i] = Xe[idx[blk + i]]
+                Z[i] = Ze[idx[blk + i]]
+        else:
+            for i in range(nb_):
+                v0, v1, v2 = VT[0, blk + i], VT[1, blk + i], VT[2, blk + i]
+                X[i] = v0 * r00 + v1 * r01 + v2 * r02 + px
+                Z[i] = v0 * r20 + v1 * r21 + v2 * r22 + pz
+            if nc and not deep:
                 for i in range(nb_):
                     if Z[i] < bed:
                         status = 1
+        for i in range(nb_):
+            zeta[i] = 0.0
+            pf[i] = 0.0
+        if nc:
             if stretch:
                 # the profile is taken at the stretched Z', which needs the elevation first
                 for j in range(nc):
                     k, a, o = W[j, 0], W[j, 1], off[j]
                     for i in range(nb_):
-                        zeta[i] += a * _phase_cos(k * X[i] + o)
+                        zeta[i] += a * cos_poly(k * X[i] + o)
                 for i in range(nb_):
                     if deep:
                         Zp[i] = Z[i] - zeta[i]
@@ -220,7 +350,7 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, out):
                 else:
                     _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, False)
         for i in range(nb_):
-            g = blk + i
+            g = idx[blk + i] if skip else blk + i
             hi = zeta[i] - Z[i]
             pi = rg * Z[i] + pf[i]
             h[g] = hi
@@ -341,22 +471,25 @@ _READY = False
 
 
 def pressure_loads_compiled(mesh, position, rotation, env, waves=None, t=0.0, stretching=False,
-                            frame=None):
+                            frame=None, dry_skip=True):
     """Force and moment (about the CG) of the total pressure on the wetted hull.
 
     The compiled equivalent of :func:`seakeep.hydrostatics.pressure_loads`; returns one array
     of 6 (force N, moment N m) in the earth frame, or in the frame ``frame @ rotation`` when
-    ``frame`` (a 3x3 rotation from earth axes) is given.
+    ``frame`` (a 3x3 rotation from earth axes) is given. ``dry_skip=False`` evaluates the waves
+    at every vertex, also those proven dry and unused (the same result, slower: for tests).
     """
     global _READY
     W, flags, depth = wave_arrays(waves, stretching)
+    if not dry_skip:
+        flags |= 8
     R = np.ascontiguousarray(rotation, dtype=float)
     pos = np.ascontiguousarray(position, dtype=float)
     Q = _EYE if frame is None else np.ascontiguousarray(frame, dtype=float)
     out = np.empty(6)
     args = (mesh.packed_vertices, mesh.packed_vertex_weights, mesh.packed_triangles,
             mesh.packed_triangle_weights, W, R, pos, Q, float(t), -env.rho * env.g,
-            float(env.rho), depth, flags, out)
+            float(env.rho), depth, flags, mesh.packed_vertex_order, mesh.packed_group_start, out)
     if _READY:
         status = _kernel(*args)
     else:

@@ -17,7 +17,7 @@ import numpy as np
 
 from .model import Hull
 
-__all__ = ["HullMesh", "build_mesh"]
+__all__ = ["HullMesh", "build_mesh", "x_groups"]
 
 
 @attrs.frozen(eq=False)
@@ -42,11 +42,15 @@ class HullMesh:
     vertex_moment: np.ndarray = attrs.field(init=False)
     #: the same data packed for the compiled kernel (seakeep.pressure_kernel): vertices as
     #: (3, n_vertices) rows x, y, z; (6, n_vertices) vertex force | moment weights as rows;
-    #: int64 triangles; (n_triangles, 15) area vector | moment sum | the corner moment vectors
+    #: int64 triangles; (n_triangles, 15) area vector | moment sum | the corner moment vectors;
+    #: the vertex indices sorted by x and the starts of their groups of nearby x (one more
+    #: entry than groups, see :func:`x_groups`)
     packed_vertices: np.ndarray = attrs.field(init=False, repr=False)
     packed_vertex_weights: np.ndarray = attrs.field(init=False, repr=False)
     packed_triangles: np.ndarray = attrs.field(init=False, repr=False)
     packed_triangle_weights: np.ndarray = attrs.field(init=False, repr=False)
+    packed_vertex_order: np.ndarray = attrs.field(init=False, repr=False)
+    packed_group_start: np.ndarray = attrs.field(init=False, repr=False)
 
     def __attrs_post_init__(self):
         v = self.vertices[self.triangles]  # (n, 3 corners, 3 xyz)
@@ -72,6 +76,9 @@ class HullMesh:
                                                                           dtype=np.int64))
         object.__setattr__(self, "packed_triangle_weights", np.ascontiguousarray(
             np.hstack([nA, self.moment_sum, mv.reshape(-1, 9)])))
+        order, start = x_groups(self.vertices[:, 0])
+        object.__setattr__(self, "packed_vertex_order", order)
+        object.__setattr__(self, "packed_group_start", start)
 
     @property
     def n_triangles(self) -> int:
@@ -80,6 +87,18 @@ class HullMesh:
     def enclosed_volume(self) -> float:
         v = self.vertices[self.triangles]
         return float(np.einsum("ij,ij->", v[:, 0], np.cross(v[:, 1], v[:, 2])) / 6.0)
+
+
+def x_groups(x: np.ndarray, length: float = 0.5):
+    """Vertex indices sorted by ``x`` and the starts of their groups, each group within one
+    bin of ``length`` m of x (a station of a sectional hull is one group), as int64 arrays
+    ``(order, start)`` with ``start[-1] == x.size``. The compiled pressure kernel bounds the
+    wave elevation over each group (:func:`seakeep.pressure_kernel._dry_skip`)."""
+    order = np.argsort(x, kind="stable")
+    xs = x[order]
+    key = np.floor((xs - xs[0]) / length) if xs.size else xs
+    first = np.flatnonzero(np.r_[True, key[1:] != key[:-1]]) if xs.size else np.zeros(0, int)
+    return order.astype(np.int64), np.r_[first, xs.size].astype(np.int64)
 
 
 def _refine(contour: np.ndarray, max_len: float) -> np.ndarray:
