@@ -77,7 +77,9 @@ def condition_of(case: Case) -> Condition:
     buoyancy) is a CaseError naming the file."""
     try:
         try:
-            key = content_key("condition-1", case.hull, case.loading, case.environment)
+            # the version names the layout of the cached Condition (2: HullMesh has the
+            # vertex groups of the compiled kernel), so an older disk cache is not read
+            key = content_key("condition-2", case.hull, case.loading, case.environment)
         except TypeError:  # a third-party hull or loading type that cannot be hashed by content
             return _solve_condition(case)
         return _CONDITIONS.get(key, lambda: _solve_condition(case))
