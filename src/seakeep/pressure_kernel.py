@@ -161,7 +161,7 @@ def _components(n, X, Zp, zeta, pf, k, a, ga, c, o, deep):
 
 _BLOCK = 256  # vertices per block: the block's working arrays stay in the L1 cache
 #: from this many components on, the vertices certainly dry are found first (see _dry_skip)
-_SKIP_MIN = 8
+_SKIP_MIN = 16  # measured break-even on the container: 12-16 components
 
 
 @nb.njit(cache=True, fastmath={"contract", "reassoc"})
@@ -229,12 +229,12 @@ def _dry_skip(Xe, Ze, T, W, off, order, gstart, need):
             cd[i] = Ze[i] > top
     for i in range(nv):
         need[i] = 0
-    for tr in range(T.shape[0]):
+    for tr in range(T.shape[0]):  # triangles run along the sections: well predicted
         i0, i1, i2 = T[tr, 0], T[tr, 1], T[tr, 2]
-        m = 1 - (cd[i0] & cd[i1] & cd[i2])
-        need[i0] |= m
-        need[i1] |= m
-        need[i2] |= m
+        if not (cd[i0] & cd[i1] & cd[i2]):
+            need[i0] = 1
+            need[i1] = 1
+            need[i2] = 1
     count = 0
     for i in range(nv):
         count += need[i]
@@ -295,11 +295,9 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
         nn = _dry_skip(Xe, Ze, T, W, off, order, gstart, need)
         idx = np.empty(nv, np.int64)
         q = 0
-        for i in range(nv):  # branch-free compaction; the skipped keep these values
+        for i in range(nv):  # branch-free compaction; of the others only wet and pw are read
             idx[q] = i
             q += need[i]
-            h[i] = -1.0
-            p[i] = 0.0
             pw[i] = 0.0
             wet[i] = 0
     else:
