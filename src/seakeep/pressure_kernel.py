@@ -37,6 +37,7 @@ The numpy implementation remains the reference; ``tests/test_fk_kernel.py`` comp
 (1e-12 relative on forces and moments), checks cos and exp against numpy's and the skip bit
 for bit against the kernel evaluating every vertex.
 """
+
 from __future__ import annotations
 
 import math
@@ -250,9 +251,9 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
     per-corner moment vectors; W (nc, 6) wave components ``k, a, g a/(1+c), c, omega, phase``;
     R body-to-earth rotation; pos CG; the result is in the frame ``Q R`` (``Q`` = identity:
     earth frame); rg = -rho g; flags: 1 deep water, 4 Wheeler stretching, 8 no dry skip;
-    order, gstart the vertex groups of nearby x (:func:`vertex_groups`). Returns 0, or 1 when
-    a vertex is below the sea bed, 2 when a trough reaches the sea bed (stretching); the
-    caller raises.
+    order, gstart the vertex groups of nearby x (:func:`seakeep.hull.mesh.x_groups`).
+    Returns 0, or 1 when a vertex is below the sea bed, 2 when a trough reaches the sea bed
+    (stretching); the caller raises.
     """
     nv = VT.shape[1]
     nc = W.shape[0]
