@@ -119,6 +119,23 @@ def test_kernel_finite_depth_and_stretching(container, sea):
     assert df < RTOL and dm < RTOL
 
 
+def test_kernel_short_waves_clip_the_exponent(container):
+    """exp(k Z) is clipped at k Z = 40 (as in WaveField). The kernel leaves the clipping out
+    when it can change nothing (k Z <= 40 on the whole hull, from the hull's extent); a
+    4 rad/m component (1 s, 1.6 m wave length) on the 35 deg heeled hull, its deck edge
+    ~11 m above the water, makes it necessary: that branch agrees with the reference too."""
+    import seakeep.pressure_kernel as pk
+
+    mesh, z_cg = container
+    k_short = 4.0
+    waves = WaveField.from_frequencies([1.0, 0.01], [0.6, math.sqrt(ENV.g * k_short)],
+                                       [0.0, 1.0], math.inf, ENV.g)
+    _, _, pts = _earth(mesh, POSES["deck-edge"], z_cg)
+    assert k_short * pts[:, 2].max() > pk._EXP_CAP  # the clipping acts on some vertices
+    df, dm, _ = _compare(mesh, z_cg, POSES["deck-edge"], waves, 10.0)
+    assert df < RTOL and dm < RTOL, (df, dm)
+
+
 def test_kernel_below_sea_bed_is_an_error(container):
     mesh, z_cg = container
     env = Environment(depth=5.0)

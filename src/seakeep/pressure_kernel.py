@@ -142,18 +142,22 @@ def exp_poly(x):
 
 
 @nb.njit(cache=True, inline="always")
-def _components(n, X, Zp, zeta, pf, k, a, ga, c, o, deep):
+def _components(n, X, Zp, zeta, pf, k, a, ga, c, o, deep, clip):
     """Add one wave component to the elevation (``a`` = 0 skips it: already summed) and the
-    pressure of ``n`` points; ``deep`` is a constant at each call site.
+    pressure of ``n`` points; ``deep`` and ``clip`` are constants at each call site.
 
-    Finite depth: ``E = exp(kZ)`` is floored at 1e-300 as in WaveField._depth_factors; there
-    it only acts when some ``k h > 300`` (above the sea bed ``kZ >= -kh``), so it is applied
-    always.
+    ``clip`` False: the caller has checked that every ``k Z`` of the hull lies within the
+    clipping bounds, which then change nothing (5 % of the loop saved). Finite depth:
+    ``E = exp(kZ)`` is floored at 1e-300 as in WaveField._depth_factors; there it only acts
+    when some ``k h > 300`` (above the sea bed ``kZ >= -kh``), so it is applied always.
     """
     for i in range(n):
         C = cos_poly(k * X[i] + o)
         zeta[i] += a * C
-        E = exp_poly(max(min(k * Zp[i], _EXP_CAP), _EXP_LO))
+        kz = k * Zp[i]
+        if clip:
+            kz = max(min(kz, _EXP_CAP), _EXP_LO)
+        E = exp_poly(kz)
         if not deep:
             E = max(E, _TINY)
             E = E + c / E
@@ -243,7 +247,8 @@ def _dry_skip(Xe, Ze, T, W, off, order, gstart, need):
 
 
 @nb.njit(cache=True, fastmath={"contract"})
-def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstart, out):
+def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstart, ext,
+            out):
     """Force and moment of the total pressure on the wetted hull into ``out[:6]``.
 
     VT (3, nv) body-frame vertices (rows x, y, z); VWT (6, nv) per-vertex force and moment
@@ -251,7 +256,8 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
     per-corner moment vectors; W (nc, 6) wave components ``k, a, g a/(1+c), c, omega, phase``;
     R body-to-earth rotation; pos CG; the result is in the frame ``Q R`` (``Q`` = identity:
     earth frame); rg = -rho g; flags: 1 deep water, 4 Wheeler stretching, 8 no dry skip;
-    order, gstart the vertex groups of nearby x (:func:`seakeep.hull.mesh.x_groups`).
+    order, gstart the vertex groups of nearby x (:func:`seakeep.hull.mesh.x_groups`); ext the
+    largest |x|, |y|, |z| of the vertices.
     Returns 0, or 1 when a vertex is below the sea bed, 2 when a trough reaches the sea bed
     (stretching); the caller raises.
     """
@@ -260,8 +266,10 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
     deep = (flags & 1) != 0
     stretch = (flags & 4) != 0
     off = np.empty(nc)
+    kmax = 0.0
     for j in range(nc):
         off[j] = np.remainder(W[j, 4] * t + W[j, 5], _TWO_PI)  # as WaveField._theta
+        kmax = max(kmax, W[j, 0])
     h = np.empty(nv)
     p = np.empty(nv)
     pw = np.empty(nv)
@@ -276,6 +284,11 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
     # scalars, so that the compiler need not reload them after every store to an array
     r00, r01, r02, px = R[0, 0], R[0, 1], R[0, 2], pos[0]
     r20, r21, r22, pz = R[2, 0], R[2, 1], R[2, 2], pos[2]
+    # exp's clipping of k Z acts only where k Z is beyond its bounds: without stretching
+    # |Z - pz| <= zb for every vertex (ext: the largest |x|, |y|, |z| of the body-frame
+    # vertices), and the rounded products are monotonic, so kmax (pz +- zb) bound all k Z
+    zb = (abs(r20) * ext[0] + abs(r21) * ext[1] + abs(r22) * ext[2]) * (1.0 + 1e-12) + 1e-9
+    clip = stretch or not (kmax * (pz + zb) <= _EXP_CAP and kmax * (pz - zb) >= _EXP_LO)
     # many components: first find the vertices certainly dry and in no cut triangle (not with
     # finite-depth stretching, whose trough check needs every elevation); their pressure is
     # not used, so the wave sums run over the others only (idx) and the result is the same
@@ -345,9 +358,14 @@ def _kernel(VT, VWT, T, TW, W, R, pos, Q, t, rg, rho, depth, flags, order, gstar
                 k, a, ga, c, o = W[j, 0], 0.0 if stretch else W[j, 1], rho * W[j, 2], W[j, 3], off[j]
                 # one specialised (branch-free, vectorised) loop per case
                 if deep:
-                    _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, True)
+                    if clip:
+                        _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, True, True)
+                    else:
+                        _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, True, False)
+                elif clip:
+                    _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, False, True)
                 else:
-                    _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, False)
+                    _components(nb_, X, Zp, zeta, pf, k, a, ga, c, o, False, False)
         for i in range(nb_):
             g = idx[blk + i] if skip else blk + i
             hi = zeta[i] - Z[i]
@@ -488,7 +506,8 @@ def pressure_loads_compiled(mesh, position, rotation, env, waves=None, t=0.0, st
     out = np.empty(6)
     args = (mesh.packed_vertices, mesh.packed_vertex_weights, mesh.packed_triangles,
             mesh.packed_triangle_weights, W, R, pos, Q, float(t), -env.rho * env.g,
-            float(env.rho), depth, flags, mesh.packed_vertex_order, mesh.packed_group_start, out)
+            float(env.rho), depth, flags, mesh.packed_vertex_order, mesh.packed_group_start,
+            mesh.packed_extent, out)
     if _READY:
         status = _kernel(*args)
     else:

@@ -44,13 +44,14 @@ class HullMesh:
     #: (3, n_vertices) rows x, y, z; (6, n_vertices) vertex force | moment weights as rows;
     #: int64 triangles; (n_triangles, 15) area vector | moment sum | the corner moment vectors;
     #: the vertex indices sorted by x and the starts of their groups of nearby x (one more
-    #: entry than groups, see :func:`x_groups`)
+    #: entry than groups, see :func:`x_groups`); the largest |x|, |y|, |z| of the vertices
     packed_vertices: np.ndarray = attrs.field(init=False, repr=False)
     packed_vertex_weights: np.ndarray = attrs.field(init=False, repr=False)
     packed_triangles: np.ndarray = attrs.field(init=False, repr=False)
     packed_triangle_weights: np.ndarray = attrs.field(init=False, repr=False)
     packed_vertex_order: np.ndarray = attrs.field(init=False, repr=False)
     packed_group_start: np.ndarray = attrs.field(init=False, repr=False)
+    packed_extent: np.ndarray = attrs.field(init=False, repr=False)
 
     def __attrs_post_init__(self):
         v = self.vertices[self.triangles]  # (n, 3 corners, 3 xyz)
@@ -79,6 +80,7 @@ class HullMesh:
         order, start = x_groups(self.vertices[:, 0])
         object.__setattr__(self, "packed_vertex_order", order)
         object.__setattr__(self, "packed_group_start", start)
+        object.__setattr__(self, "packed_extent", np.abs(self.vertices).max(axis=0).astype(float))
 
     @property
     def n_triangles(self) -> int:
