@@ -29,6 +29,25 @@ def test_condition_cached_on_disk_equals_fresh(tmp_path, monkeypatch):
     assert context.condition_of(other).vcg != again.vcg
 
 
+def test_condition_cache_keyed_by_layout(tmp_path, monkeypatch):
+    """A disk entry written by a version whose Condition or HullMesh had other attributes (a
+    mesh pickled without the compiled kernel's vertex groups) is not read: the attribute names
+    are part of the key, so the loading is solved again and the mesh has every attribute."""
+    monkeypatch.setenv("SEAKEEP_CACHE", str(tmp_path))
+    case = load_case(CASES / "safedor" / "T04.toml")
+    context._CONDITIONS.clear()
+    monkeypatch.setattr(context, "_CONDITION_LAYOUT", [["mass"], ["vertices", "triangles"]])
+    context.condition_of(case)  # as an older version would have written it
+    monkeypatch.undo()
+    monkeypatch.setenv("SEAKEEP_CACHE", str(tmp_path))
+    context._CONDITIONS.clear()
+    hits = context._CONDITIONS.hits
+    cond = context.condition_of(case)
+    assert context._CONDITIONS.hits == hits  # a miss: solved again
+    assert len(list((tmp_path / "condition").glob("*.pkl"))) == 2
+    assert cond.mesh.packed_group_start[-1] == len(cond.mesh.vertices)
+
+
 def test_section_kernels_cached_equal_fresh():
     ctx = context.prepare(load_case(CASES / "safedor" / "T04.toml"), coefficients=True)
     sec = ctx.coefficients().sectional

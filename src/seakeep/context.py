@@ -65,6 +65,10 @@ class Condition:
 
 
 _CONDITIONS = BoundedCache("condition", maxsize=8)
+#: the attribute names of what is cached (a pickled Condition with its mesh): in the key, so
+#: that a disk cache written by a version with other attributes is not read
+_CONDITION_LAYOUT = [[f.name for f in attrs.fields(c)]
+                     for c in (Condition, HullMesh, Equilibrium)]
 
 
 def condition_of(case: Case) -> Condition:
@@ -77,9 +81,8 @@ def condition_of(case: Case) -> Condition:
     buoyancy) is a CaseError naming the file."""
     try:
         try:
-            # the version names the layout of the cached Condition (2: HullMesh has the
-            # vertex groups of the compiled kernel), so an older disk cache is not read
-            key = content_key("condition-2", case.hull, case.loading, case.environment)
+            key = content_key("condition-1", _CONDITION_LAYOUT, case.hull, case.loading,
+                              case.environment)
         except TypeError:  # a third-party hull or loading type that cannot be hashed by content
             return _solve_condition(case)
         return _CONDITIONS.get(key, lambda: _solve_condition(case))
