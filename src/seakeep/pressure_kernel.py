@@ -31,7 +31,9 @@ branch-free polynomials that the compiler turns into SIMD code (512-bit on AVX-5
   replaces the reduction by 2 pi of ``WaveField._theta`` (whose rounding, ~1e-16 |theta|,
   it does not share: the difference is of that order, 1e-13 rad at 1000 rad);
 - ``exp_poly``: reduction by ln 2 (fdlibm's split), a degree-11 minimax polynomial (Remez,
-  3.0e-18 relative), 2^n added to the exponent bits; within 2 ulp (measured 1).
+  3.0e-18 relative), 2^n added to the exponent bits; within 2 ulp (measured 1). Its argument
+  ``k Z`` is clipped as in WaveField only where the clipping can act: the hull's extent bounds
+  every ``k Z`` of an evaluation, and a ship's stay far inside the bounds.
 
 The numpy implementation remains the reference; ``tests/test_fk_kernel.py`` compares the two
 (1e-12 relative on forces and moments), checks cos and exp against numpy's and the skip bit
