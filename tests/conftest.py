@@ -1,3 +1,6 @@
+import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -5,6 +8,16 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = ROOT / "cases"
+
+# The set-up disk cache (seakeep.cache) is on by default in the user's home; a test session
+# never writes there. Every test, and every CLI subprocess a test starts (it inherits the
+# environment), shares one temporary folder: a hull's set-up is computed once per session.
+_SESSION_CACHE = tempfile.mkdtemp(prefix="seakeep-test-cache-")
+os.environ["SEAKEEP_CACHE"] = _SESSION_CACHE
+
+
+def pytest_unconfigure(config):
+    shutil.rmtree(_SESSION_CACHE, ignore_errors=True)
 
 
 @pytest.fixture

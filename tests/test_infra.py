@@ -68,6 +68,7 @@ def test_every_command_json_is_strict(result_file, tmp_path):
                   "--workers", "0", "-q", "--set", "run.duration=10",
                   "--set", 'run.forces=["hydrostatic","linear-damping"]'],
         "plugins": ["plugins"],
+        "cache": ["cache", "info"],
         "sgisc": ["sgisc", str(BOX), "--level", "1", "--set", "assessment.bilge_keel_area=0",
                   "--set", "assessment.full_load_draught=2"],
     }

@@ -674,6 +674,51 @@ def plugins_cmd(json_out: bool = json_option("the plugins and the failures to lo
         typer.echo(f"failed to load: {what} from {package}: {err}", err=True)
 
 
+class CacheAction(str, Enum):
+    info = "info"
+    clear = "clear"
+
+
+@app.command(name="cache")
+@guard
+def cache_cmd(action: CacheAction = typer.Argument(CacheAction.info, help="info: where the "
+                                                   "cache is and what it holds; clear: remove "
+                                                   "its entries"),
+              json_out: bool = json_option("the cache folder and its entries")):
+    """The set-up disk cache (hull fits, sectional coefficients, calm-water conditions, kernel
+    tables): per user in $XDG_CACHE_HOME/seakeep or ~/.cache/seakeep; SEAKEEP_CACHE=<folder>
+    moves it, SEAKEEP_CACHE=off turns it off, SEAKEEP_CACHE_SIZE bounds it (default 1GiB)."""
+    from .cache import cache_entries, cache_limit, cache_root, clear_cache
+
+    root = cache_root()
+    if action is CacheAction.clear:
+        n, freed = clear_cache(root) if root is not None else (0, 0)
+        info = {"folder": str(root) if root else None, "removed": n, "freed_bytes": freed}
+        text = (f"{root}: removed {n} entries ({freed / 1e6:.1f} MB)" if root
+                else "the disk cache is off (SEAKEEP_CACHE=off): nothing to clear")
+    else:
+        entries = cache_entries(root) if root is not None else []
+        kinds: dict[str, list] = {}
+        for path, size, _ in entries:
+            kinds.setdefault(path.parent.name, []).append(size)
+        info = {"folder": str(root) if root else None, "enabled": root is not None,
+                "limit_bytes": cache_limit(), "entries": len(entries),
+                "bytes": sum(e[1] for e in entries),
+                "kinds": {k: {"entries": len(v), "bytes": sum(v)} for k, v in kinds.items()}}
+        if root is None:
+            text = "the disk cache is off (SEAKEEP_CACHE=off); set-up results stay in memory"
+        else:
+            lines = [f"{root}: {len(entries)} entries, {info['bytes'] / 1e6:.1f} MB of "
+                     f"{info['limit_bytes'] / 1e6:.0f} MB"]
+            lines += [f"  {k:<20} {len(v):>5} entries {sum(v) / 1e6:>9.1f} MB"
+                      for k, v in sorted(kinds.items())]
+            text = "\n".join(lines)
+    if json_out:
+        echo_json(info)
+    else:
+        typer.echo(text)
+
+
 @app.command()
 def version():
     """Print the seakeep version."""

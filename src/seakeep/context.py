@@ -76,7 +76,7 @@ def condition_of(case: Case) -> Condition:
 
     Cached by content (hull geometry, loading, water; :mod:`seakeep.cache`), so cases and
     realisations that share a ship and loading mesh and balance it once per process (and once
-    per machine with ``SEAKEEP_CACHE`` set). A loading the hull cannot float (heavier than its
+    per user on disk unless ``SEAKEEP_CACHE=off``). A loading the hull cannot float (heavier than its
     closed volume of water, so light that it barely touches the water, the LCG far off its
     buoyancy) is a CaseError naming the file."""
     try:

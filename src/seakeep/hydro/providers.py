@@ -4,7 +4,8 @@ A provider turns the hull at its calm-water equilibrium into sectional added mas
 (roll terms referred to the CG, stations at body x relative to the CG) on a frequency grid
 chosen from the run (thesis Appendix 3: ``d_omega <= pi / t_max``). Results are cached by a
 content hash of the hull geometry, draught, CG, grid and water (:mod:`seakeep.cache`: the most
-recent in memory, and on disk under ``$SEAKEEP_CACHE/coefficients/`` when that is set).
+recent in memory, and on disk under ``<cache folder>/coefficients/``, per user unless
+``SEAKEEP_CACHE=off``).
 """
 
 from __future__ import annotations

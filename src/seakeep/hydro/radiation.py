@@ -11,8 +11,8 @@ and the diffraction convolution.
 The kernels are the slowest part of a case's set-up (a Filon transform per section, lag and
 coefficient); cases that share a hull, loading and lag grid (the SAFEDOR set at one speed and
 step, a sweep, the realisations of an ensemble) compute them once: they are cached by content
-(:mod:`seakeep.cache`: the sectional damping, frequencies and lags), in memory and, with
-``SEAKEEP_CACHE`` set, on disk across processes.
+(:mod:`seakeep.cache`: the sectional damping, frequencies and lags), in memory and on disk
+across processes (unless ``SEAKEEP_CACHE=off``).
 """
 
 from __future__ import annotations

@@ -56,15 +56,14 @@ DOF_NAMES = ("Heave", "Roll", "Pitch")
 _FORMAT = 2  # bump when the content of a cache file changes
 
 
-def default_cache_dir() -> Path:
-    """``$SEAKEEP_CACHE/capytaine``, else ``$XDG_CACHE_HOME/seakeep/capytaine``, else
-    ``~/.cache/seakeep/capytaine``."""
-    root = os.environ.get("SEAKEEP_CACHE")
-    if root:
-        return Path(root) / "capytaine"
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg) if xdg else Path.home() / ".cache"
-    return base / "seakeep" / "capytaine"
+def default_cache_dir() -> Path | None:
+    """``capytaine/`` in seakeep's cache folder (:func:`seakeep.cache.cache_root`:
+    ``$SEAKEEP_CACHE``, else ``$XDG_CACHE_HOME/seakeep``, else ``~/.cache/seakeep``); None
+    (no disk cache) with ``SEAKEEP_CACHE=off``."""
+    from seakeep.cache import cache_root
+
+    root = cache_root()
+    return None if root is None else root / "capytaine"
 
 
 @contextlib.contextmanager

@@ -36,7 +36,7 @@ from seakeep.schema import CaseError, Option, positive, validate_options
 __all__ = ["MultiDraftCoefficients", "MultiDraftProvider", "section_table"]
 
 #: results by a content hash of their inputs, bounded, on disk under
-#: ``$SEAKEEP_CACHE/lewis-multidraft/`` when that is set (seakeep.cache)
+#: ``<cache folder>/lewis-multidraft/`` (seakeep.cache: per user, or ``$SEAKEEP_CACHE``)
 CACHE = BoundedCache("lewis-multidraft", maxsize=8)
 
 
