@@ -141,3 +141,55 @@ def test_kill_a_sweep(tmp_path, sig):
     # the finished cells are reused, not run again
     assert summary["reused"] >= len(done), (summary, len(done), note)
     assert time.perf_counter() - t0 < 120
+
+
+def _group_gone(pgid, timeout=15.0):
+    """True once no process of the group ``pgid`` is left (the workers included)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.2)
+    return False
+
+
+@pytest.mark.parametrize("sig", ["INT", "TERM", "KILL-MAIN"])
+def test_kill_a_parallel_batch(tmp_path, sig):
+    """The same on local worker processes (--workers 2). INT or TERM to the process group
+    (Ctrl-C, a job manager): the cells running are interrupted, nothing half-written or
+    temporary is left, no worker outlives the command. SIGKILL to the main process alone: the
+    workers notice their parent is gone and end within seconds."""
+    cases = tmp_path / "cases"
+    cases.mkdir()
+    text = BOX.read_text().replace("duration = 60.0", "duration = 4000.0")  # ~4 s a case
+    for stem in "abcd":
+        (cases / f"{stem}.toml").write_text(text)
+    out = tmp_path / "out"
+    args = ["batch", cases, "-o", out, "--workers", "2", "-q"]
+    delay = random.Random(f"parallel-batch-{sig}").uniform(3.0, 6.0)
+    proc = _start(args, tmp_path)
+    try:
+        proc.wait(timeout=delay)
+    except subprocess.TimeoutExpired:
+        if sig == "KILL-MAIN":
+            os.kill(proc.pid, signal.SIGKILL)
+        else:
+            os.killpg(proc.pid, SIGNALS[sig])
+    _, err = proc.communicate(timeout=120)
+    rc = proc.returncode
+    note = f"{sig} after {delay:.2f} s: rc {rc}, {err[-300:]}"
+    print(note)  # pytest -s shows where each signal landed
+    assert _group_gone(proc.pid), "worker processes outlived the command: " + note
+    for p in sorted(out.glob("*.nc")) if out.is_dir() else []:  # what was finished is whole
+        assert _complete_netcdf(p)[0] == "completed", (p.name, note)
+    if sig == "KILL-MAIN":
+        assert rc in (0, -signal.SIGKILL), note
+    else:
+        assert rc in (0, 130, -SIGNALS[sig]), note
+        assert "Traceback" not in err, note
+        if out.is_dir():
+            _no_temporaries(out)
+    _rerun(args, tmp_path)
+    assert sorted(p.name for p in out.glob("*.nc")) == ["a.nc", "b.nc", "c.nc", "d.nc"]

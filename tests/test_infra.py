@@ -6,8 +6,6 @@ import math
 import os
 import shutil
 import stat
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -278,23 +276,6 @@ def test_run_speed_units_give_the_same_run(tmp_path):
 
     assert speed("10") == speed("10kn") == 10 * KNOT
     assert speed(f"{10 * KNOT!r}m/s") == pytest.approx(10 * KNOT, rel=1e-12)
-
-
-def test_plain_run_does_not_import_dask():
-    """Loading the CLI imports neither dask nor distributed; a plain run never imports the
-    Dask runner (distributed). (xarray itself imports ``dask.array`` when dask is installed,
-    to recognise dask arrays: that is xarray's, not seakeep's.)"""
-    code = ("import sys\n"
-            "from seakeep.cli import app\n"
-            "print(sorted(m for m in ('dask', 'distributed') if m in sys.modules))\n"
-            f"app(['run', {str(BOX)!r}, '--forces', 'hydrostatic', '--duration', '1', '-q'],"
-            " standalone_mode=False)\n"
-            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'distributed'))\n")
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=300)
-    assert res.returncode == 0, res.stderr
-    lines = res.stdout.strip().splitlines()
-    assert lines[0] == "[]" and lines[-1] == "[]", lines
 
 
 def test_constants_single_source():

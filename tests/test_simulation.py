@@ -73,7 +73,11 @@ def test_interrupted_write_leaves_no_file(box_case, tmp_path, monkeypatch):
         open(path, "wb").write(b"CDF\x01 partial")
         raise KeyboardInterrupt
 
+    def boom_in_store(self, store, *a, **k):  # the direct path: the file is open already
+        raise KeyboardInterrupt
+
     monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
+    monkeypatch.setattr(xr.Dataset, "dump_to_store", boom_in_store)
     with pytest.raises(KeyboardInterrupt):
         write_netcdf(ds, tmp_path / "out.nc")
     assert list(tmp_path.iterdir()) == []

@@ -1,7 +1,7 @@
 """Run every case file of a folder and tabulate the results: a sweep over case files.
 
 ``seakeep batch cases/safedor -o results/`` runs each ``*.toml`` on the sweep engine
-(:func:`seakeep.sweep.engine.run_tasks`: local Dask worker processes, a scheduler, or this
+(:func:`seakeep.sweep.engine.run_tasks`: local worker processes, a Dask scheduler, or this
 process with ``--workers 0``) and writes ``results/<stem>.nc`` per case file (named by the
 file, so two files with the same case ``name`` do not overwrite each other),
 ``results/summary.csv`` and ``results/summary.md``: the thesis's Table 7.3 columns (range
@@ -92,8 +92,9 @@ def run_batch(folder, outdir, workers: int | None = None, progress=None,
             if progress:
                 progress(rows[-1], len(rows), len(files))
     rows.sort(key=lambda r: r["case"])
-    _write_tables(rows, outdir, time.perf_counter() - t0,
-                  "this process" if workers == 0 else "Dask workers")
+    where = (f"Dask scheduler {scheduler}" if scheduler else "this process" if workers == 0
+             else "local worker processes")
+    _write_tables(rows, outdir, time.perf_counter() - t0, where)
     return rows
 
 

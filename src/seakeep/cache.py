@@ -124,20 +124,27 @@ def _warn_once(msg: str) -> None:
 
 
 _CODE_TAG: list[str] = []
+# Modules downstream of every cached computation (commands, runners of many runs, result
+# files, summaries, assessments, plots): editing them must not throw the set-up cache away.
+_DOWNSTREAM = ("cli.py", "cli_common.py", "batch.py", "ensemble.py", "progress.py",
+               "results.py", "plotting.py", "sweep_plots.py", "sweep", "post", "assess")
 
 
 def code_tag() -> str:
-    """A short digest of the installed seakeep: its version and every module's path, size and
-    modification time (a stat per file, no reading), so that an upgrade or an edited module
-    keys new disk entries."""
+    """A short digest of the installed seakeep: its version and the path, size and
+    modification time of every module that can take part in a cached computation (a stat per
+    file, no reading), so that an upgrade or an edited module keys new disk entries."""
     if not _CODE_TAG:
         from . import __version__
 
         pkg = Path(__file__).resolve().parent
         h = hashlib.sha256(__version__.encode())
         for f in sorted(pkg.rglob("*.py")):
+            rel = f.relative_to(pkg)
+            if rel.parts[0] in _DOWNSTREAM:
+                continue
             st = f.stat()
-            h.update(f"{f.relative_to(pkg)}:{st.st_size}:{st.st_mtime_ns};".encode())
+            h.update(f"{rel}:{st.st_size}:{st.st_mtime_ns};".encode())
         _CODE_TAG.append(h.hexdigest()[:16])
     return _CODE_TAG[0]
 

@@ -17,7 +17,6 @@ import math
 
 import attrs
 import numpy as np
-from scipy import optimize
 
 from .environment import Environment
 from .frames import rotation_matrix
@@ -283,6 +282,8 @@ def solve_equilibrium(mesh: HullMesh, mass: float, env: Environment, heel: float
 
     Raises ValueError when the hull cannot float the mass (it would sink) or the solver fails.
     """
+    from scipy import optimize  # here: 0.4 s to import, and a cached set-up never solves
+
     weight = mass * env.g
     zmin, zmax = mesh.vertices[:, 2].min(), mesh.vertices[:, 2].max()
     span = zmax - zmin
@@ -372,6 +373,8 @@ def gz_curve(mesh: HullMesh, mass: float, env: Environment, heels, waves=None, t
     """
     heels = np.atleast_1d(np.asarray(heels, float))
     weight = mass * env.g
+    from scipy import optimize
+
     L = np.ptp(mesh.vertices[:, 0])
     z = eq0.z_cg if eq0 is not None else None
     trim = eq0.trim if eq0 is not None else 0.0

@@ -13,7 +13,6 @@ from collections.abc import Callable
 from typing import ClassVar
 
 import numpy as np
-from scipy import integrate
 
 from .hookspecs import hookimpl
 from .schema import Option, one_of, positive
@@ -140,6 +139,8 @@ class Adaptive(Integrator):
     }
 
     def run(self, rhs, t0, y0, t_end, h, accept):
+        from scipy import integrate  # here: 0.4 s to import, only this integrator needs it
+
         methods = integrate._ivp.ivp.METHODS
         method = self.opts.get("method", "DOP853")
         if method not in methods:

@@ -148,8 +148,39 @@ def write_netcdf(ds: xr.Dataset, path) -> Path:
     truncated file under the final name."""
     ds = netcdf_ready(ds)
     with atomic_path(path) as tmp:
-        ds.to_netcdf(tmp, engine="netcdf4")
+        _to_netcdf4(ds, tmp)
     return Path(path)
+
+
+def _to_netcdf4(ds: xr.Dataset, path: Path) -> None:
+    """``ds.to_netcdf(path, engine="netcdf4")``, the same file, through xarray's netCDF4 store.
+
+    ``to_netcdf`` asks dask which scheduler is active (to close the file after each chunk,
+    and for a lock per file across its workers), which imports ``distributed`` (0.2 s) even
+    for a Dataset in memory. A result is in memory and its temporary file is this process's
+    alone, so the store is written directly under the netCDF library's own lock. Chunked
+    (dask) data, or anything the direct path does not take, goes through ``to_netcdf``.
+    """
+    if any(v.chunks is not None for v in ds.variables.values()):
+        ds.to_netcdf(path, engine="netcdf4")
+        return
+    unlimited = ds.encoding.get("unlimited_dims")  # what to_netcdf would take from the file
+    if isinstance(unlimited, str):
+        unlimited = [unlimited]
+    try:
+        from xarray.backends import NetCDF4DataStore
+        from xarray.backends.netCDF4_ import NETCDF4_PYTHON_LOCK
+
+        store = NetCDF4DataStore.open(str(path), mode="w", format="NETCDF4",
+                                      lock=NETCDF4_PYTHON_LOCK)
+        try:
+            ds.dump_to_store(store, unlimited_dims=unlimited)
+        finally:
+            store.close()
+    except (ImportError, AttributeError, TypeError, ValueError):
+        # another xarray's internals, or data netCDF cannot hold: xarray's own path, with
+        # its own checks and messages (mode "w" replaces whatever was started)
+        ds.to_netcdf(path, engine="netcdf4")
 
 
 def finite_part(ds: xr.Dataset) -> xr.Dataset:

@@ -17,7 +17,6 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.optimize import least_squares
 
 __all__ = [
     "container_offsets",
@@ -363,6 +362,8 @@ def container_offsets(lpp: float = 150.0, beam: float = 27.2, draught: float = 8
         if km_target is not None:
             r.append((hs["km"] - km_target) / km_target)
         return np.concatenate([r, reg * (v - v_pref)])
+
+    from scipy.optimize import least_squares  # here: 0.4 s to import; box and Wigley need none
 
     v = np.clip(v_pref, lo, hi)
     for weight, nfev in ((1e-2, 400), (1e-4, 100)):

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..cache import BoundedCache, content_key
 from ..hookspecs import hookimpl
 from ..schema import CaseError, Option, positive
 from .model import Hull
@@ -77,6 +78,16 @@ class WigleyHull:
                                       depth=opts["depth"], source="Wigley generator")
 
 
+#: offsets of the parametric container generator by a content hash of its particulars
+_CONTAINER_FITS = BoundedCache("container-hull", maxsize=8)
+
+
+def _container_fit(kwargs: dict) -> dict:
+    from .container import container_offsets
+
+    return container_offsets(**kwargs)
+
+
 class ContainerHull:
     name = "container"
     description = "parametric flared container-ship generator (ITTC A-1 particulars by default)"
@@ -95,8 +106,6 @@ class ContainerHull:
 
     @classmethod
     def read(cls, opts, base_dir):
-        from . import container
-
         kwargs = {k: opts[k] for k in ("lpp", "beam", "draught", "depth", "cb", "n_stations")}
         if opts["lcb"] is not None:
             kwargs["lcb"] = opts["lcb"]
@@ -107,7 +116,10 @@ class ContainerHull:
         if opts["stern_flare"] is not None:
             kwargs["stern_flare_deg"] = opts["stern_flare"]
         try:
-            o = container.container_offsets(**kwargs)
+            # the fit (a bounded least-squares solve, 0.3 s and the scipy.optimize import) is
+            # the same for every case of these particulars: cached by content, on disk
+            o = _CONTAINER_FITS.get(content_key("container_offsets", kwargs),
+                                    lambda: _container_fit(kwargs))
         except (ValueError, RuntimeError) as exc:
             raise CaseError(f"the container generator failed: {exc}", key="hull") from None
         return Hull.from_half_offsets("container", o["x"], o["z"], o["y"], lpp=opts["lpp"],

@@ -43,7 +43,6 @@ import attrs
 import numpy as np
 
 from ..constants import G
-from .frank import frank_coefficients
 from .section_geometry import lewis_section_contour
 from .strip import interp_sectional
 
@@ -133,6 +132,8 @@ def section_potentials(contours, omega, g: float = G, *,
     """Frank solutions with their potentials for half-section contours (keel -> waterline,
     the form :func:`seakeep.hydro.frank.frank_coefficients` takes; None = dry)."""
     contours = list(contours)
+    from .frank import frank_coefficients  # here: a run with cached coefficients needs no solver
+
     _, sols = frank_coefficients(np.arange(len(contours), dtype=float), contours, omega,
                                  1.0, g, n_panels=n_panels, potentials=True)
     return potentials_from_solutions(sols, omega)

@@ -34,7 +34,6 @@ from .haskind import (
 )
 from .radiation import SectionKernels, radiation_operators, sectional_added_mass_inf
 from .rao import StripModel
-from .sectional import move_roll_reference
 from .strip import global_coefficients
 
 __all__ = ["CACHE", "HydroCoefficients", "LewisProvider", "FrankProvider", "frequency_grid",
@@ -249,6 +248,9 @@ class _SectionProvider:
             return self.sections(x_body, hull, draught, beam, local_t, area, omega, ctx.env)
 
         def compute():
+            # imported here: sectional needs scipy.special (0.2 s), a cached run does not
+            from .sectional import move_roll_reference
+
             sec, extra = CACHE.get(raw_key, sections)
             # roll about the CG: the CG lies z_cg above the waterline point O
             return HydroCoefficients(move_roll_reference(sec, eq.z_cg), eq.z_cg, self.name,

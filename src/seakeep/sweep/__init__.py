@@ -4,9 +4,9 @@ A sweep is the cartesian product of ``--vary key=values`` specifications applied
 case; a batch is the case files of a folder. Each cell (or case) is one time-domain
 simulation (:func:`seakeep.simulation.simulate`) reduced to its summary
 (:func:`seakeep.post.summary.run_summary`: steady roll amplitude, largest roll, onset time,
-exceedances, status). Cells run on a ``dask.distributed`` cluster (a ``LocalCluster`` of
-single-threaded worker processes, or an existing scheduler) or in this process, with a
-bounded number of tasks in flight; each finished sweep cell is written at once to
+exceedances, status). Cells run on local single-threaded worker processes, on a
+``dask.distributed`` scheduler (``seakeep[dask]``), or in this process, with a bounded number
+of tasks in flight; each finished sweep cell is written at once to
 ``<output>.cells/<cell_id>.json`` (atomically), so an interrupted sweep re-run with the same
 command runs only the cells that are missing. A cell that fails is recorded with its error
 and does not stop the sweep.

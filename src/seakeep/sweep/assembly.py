@@ -131,7 +131,7 @@ def assemble(plan: SweepPlan, records: dict[str, dict], command: str | None = No
                               "(null removes the key)",
             "cell_command": "seakeep run command line that runs the cell by itself",
             "cell_id": "hash of the cell's case; name of its cell and series files",
-            "worker": "Dask worker that ran the cell"}
+            "worker": "process that ran the cell (local:host:pid, or a Dask worker address)"}
     for k, arr in strs.items():
         data_vars[k] = (dims, arr.astype(str), {"long_name": docs[k]})
     coords = {}

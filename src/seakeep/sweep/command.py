@@ -18,7 +18,8 @@ from .store import cells_dir
 __all__ = ["sweep_command", "batch_command"]
 
 SchedulerOpt = typer.Option(None, "--scheduler", help="address of a running Dask scheduler, "
-                            "tcp://host:port (default: a local cluster)")
+                            "tcp://host:port (needs pip install 'seakeep[dask]'; default: "
+                            "local worker processes)")
 QuietOpt = cc.flag("--quiet", "-q", help="no progress bar")
 
 
@@ -44,7 +45,7 @@ def sweep_command(
     scheduler: str = SchedulerOpt,
     workers: int = typer.Option(
         None, "--workers", min=0, help="local worker processes, 1 thread each (default: the "
-        "number of cores; 0: run in this process without Dask)"),
+        "number of cores; 0: run in this process)"),
     keep_series: Path = typer.Option(
         None, "--keep-series", help="folder for the full time series of every cell "
         "(netCDF, <cell_id>.nc)"),
@@ -62,7 +63,7 @@ def sweep_command(
         None, "--set", metavar="KEY=VALUE", help="override a key of the base case: "
         "key.path=value (repeatable)"),
 ):
-    """Sweep a case over the cartesian product of --vary keys on Dask; resumable.
+    """Sweep a case over the cartesian product of --vary keys in parallel; resumable.
 
     Each cell is one simulation reduced to its summary. Finished cells are written at once to
     OUTPUT.cells/, so the same command run again after an interruption runs only the rest.

@@ -2,9 +2,11 @@
 
 A task is a picklable dict; :func:`run_cell` turns it into a record (status, error, summary,
 wall time) and never raises for a problem of the task itself. :func:`run_tasks` runs tasks
-one after the other in this process (``workers=0``) or on a ``dask.distributed`` cluster (a
-``LocalCluster`` of single-threaded worker processes, or an existing scheduler) with a
-bounded number of tasks in flight, and yields the records as they finish.
+one after the other in this process (``workers=0``), on a pool of local worker processes
+(``--workers K``, the default: :mod:`concurrent.futures` with spawned processes, one BLAS
+thread each; no Dask needed) or on a ``dask.distributed`` scheduler (``--scheduler``: the
+optional ``seakeep[dask]`` extra), with a bounded number of tasks in flight, and yields the
+records as they finish.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import contextlib
 import math
 import os
 import socket
+import sys
 import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
@@ -36,12 +39,14 @@ def cell_summary(ds, angles_deg=DEFAULT_ANGLES) -> dict:
 
 
 def _worker_name() -> str:
-    try:
-        from distributed import get_worker
+    if "distributed" in sys.modules:  # never import it just to ask: 0.2 s a worker
+        try:
+            from distributed import get_worker
 
-        return str(get_worker().address)
-    except (ImportError, ValueError):
-        return f"local:{socket.gethostname()}:{os.getpid()}"
+            return str(get_worker().address)
+        except (ImportError, ValueError):
+            pass
+    return f"local:{socket.gethostname()}:{os.getpid()}"
 
 
 def run_cell(task: dict) -> dict:
@@ -177,12 +182,18 @@ def _ignore_sigint(dask_worker=None) -> None:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+DASK_EXTRA = "pip install 'seakeep[dask]'"
+
+
 def _open_client(scheduler: str | None, workers: int | None, n_tasks: int | None = None):
+    """A Dask client on ``scheduler``, or (the assessment's ``--executor dask``) on a
+    ``LocalCluster`` of ``workers`` single-threaded processes."""
     try:
         from distributed import Client, LocalCluster
     except ImportError:
-        raise CaseError("parallel runs need dask.distributed: pip install 'dask[distributed]' "
-                        "(or run in this process with --workers 0)") from None
+        what = f"--scheduler {scheduler}" if scheduler else "the Dask executor"
+        raise CaseError(f"{what} needs Dask, an optional extra: {DASK_EXTRA} (local runs "
+                        "need nothing: --workers K)") from None
     import logging
 
     if scheduler:
@@ -199,6 +210,139 @@ def _open_client(scheduler: str | None, workers: int | None, n_tasks: int | None
     client = Client(cluster)
     client.run(_ignore_sigint)
     return client, cluster
+
+
+# ----------------------------------------------------------------- local worker processes
+
+_IN_TASK = []  # in a pool worker: non-empty while a task runs (what SIGTERM should do)
+
+
+def _pool_worker_init(parent: int) -> None:
+    """Run once in each local worker process before its first task.
+
+    One BLAS/OpenMP thread (the parallelism is across processes: two workers on two cores
+    must not each spread a product over both); SIGINT ignored (Ctrl-C reaches the whole
+    process group; the parent decides, then stops the workers); SIGTERM stops the running
+    cell as an interrupt, so its atomic writes remove their temporary files, and ends an idle
+    worker at once; a watchdog ends the worker when the parent process is gone (killed
+    without a chance to stop its pool).
+    """
+    import signal
+    import threading
+
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = "1"  # for anything this worker starts or loads later
+    try:
+        from threadpoolctl import threadpool_limits
+
+        threadpool_limits(limits=1)  # numpy is loaded already (the pickled task needs it)
+    except ImportError:  # pragma: no cover - threadpoolctl is a dependency
+        pass
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def on_term(signum, frame):
+        if _IN_TASK:
+            raise KeyboardInterrupt
+        os._exit(0)  # idle: its results are all sent (synchronously), nothing to flush
+
+    signal.signal(signal.SIGTERM, on_term)
+    first = os.getppid()
+
+    def watchdog():
+        while True:
+            time.sleep(1.0)
+            if os.getppid() != first or not _alive(parent):
+                os._exit(1)
+
+    threading.Thread(target=watchdog, name="seakeep-parent-watchdog", daemon=True).start()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # exists, not ours to signal
+        return True
+    return True
+
+
+def _pool_cell(task: dict) -> dict:
+    """:func:`run_cell` in a pool worker, flagged as running for the SIGTERM handler."""
+    _IN_TASK.append(True)
+    try:
+        return run_cell(task)
+    finally:
+        _IN_TASK.clear()
+
+
+def _start_pool(n: int):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: a fresh interpreter per worker, no inherited threads or locks (fork is unsafe
+    # with BLAS and numba threads, and no longer the default from Python 3.14)
+    return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_pool_worker_init, initargs=(os.getpid(),))
+
+
+def _stop_pool(pool, grace: float = 10.0) -> None:
+    """Stop ``pool`` now: cancel what has not started, interrupt the running cells (SIGTERM,
+    so their temporary files are removed), and kill a worker still there after ``grace``."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    deadline = time.monotonic() + grace
+    for p in procs:
+        p.join(max(0.0, deadline - time.monotonic()))
+        if p.is_alive():
+            p.kill()
+            p.join(1.0)
+
+
+def _local_pool(tasks: list[dict], workers: int, in_flight: int | None) -> Iterator[dict]:
+    """Run ``tasks`` on ``workers`` local processes with at most ``in_flight`` submitted;
+    yield the records as they finish. A worker that dies (killed, out of memory) loses the
+    cells then running (recorded as not final, so a re-run tries them again); the others go
+    on in a new pool."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures.process import BrokenProcessPool
+
+    in_flight = max(1, in_flight or 2 * workers)  # a worker never idles between cells
+    pending = iter(tasks)
+    pool = None
+    running: dict = {}
+    try:
+        while True:
+            if pool is None:
+                pool = _start_pool(workers)
+            while len(running) < in_flight:
+                task = next(pending, None)
+                if task is None:
+                    break
+                running[pool.submit(_pool_cell, task)] = task
+            if not running:
+                return
+            done, _ = wait(running, return_when=FIRST_COMPLETED)
+            broken = False
+            for fut in done:
+                task = running.pop(fut)
+                # exception(), not result() in a try: an interrupt of this process must
+                # propagate, not be taken for the cell's
+                exc = fut.exception()
+                broken |= isinstance(exc, BrokenProcessPool)
+                yield fut.result() if exc is None else _lost(task, exc)
+            if broken:
+                for fut, task in list(running.items()):  # lost with the pool
+                    running.pop(fut)
+                    yield _lost(task, BrokenProcessPool("a worker process died"))
+                _stop_pool(pool)
+                pool = None
+    finally:
+        if pool is not None:  # all done, an interrupt, or the caller stopped reading
+            _stop_pool(pool)
 
 
 def check_workers(scheduler: str | None, workers: int | None) -> None:
@@ -226,19 +370,27 @@ def run_tasks(tasks: list[dict], *, scheduler: str | None = None, workers: int |
     tasks : list of dict
         work items for :func:`run_cell`.
     scheduler : str, optional
-        address of a running Dask scheduler (``tcp://host:port``); default a ``LocalCluster``.
+        address of a running Dask scheduler (``tcp://host:port``; needs ``seakeep[dask]``);
+        default local worker processes.
     workers : int, optional
         local worker processes (1 thread each); default the number of cores (at most one per
-        task); ``0`` runs the tasks one after the other in this process without Dask.
+        task); ``0`` runs the tasks one after the other in this process.
     in_flight : int, optional
-        tasks on the cluster at once (default two per worker thread).
+        tasks submitted at once (default two per worker process or thread).
     """
     check_workers(scheduler, workers)
     client = cluster = None
     try:
-        if tasks and workers != 0:
-            client, cluster = _open_client(scheduler, workers, len(tasks))
+        if tasks and scheduler:
+            client, cluster = _open_client(scheduler, None, len(tasks))
             yield _distributed(client, tasks, in_flight)
+        elif tasks and workers != 0:
+            n = min(workers or os.cpu_count() or 1, len(tasks))  # no idle processes to start
+            records = _local_pool(tasks, n, in_flight)
+            try:
+                yield records
+            finally:
+                records.close()  # stops the pool now, also when the caller stopped early
         else:
             yield (run_cell(t) for t in tasks)
     finally:
@@ -277,10 +429,11 @@ def run_sweep(plan, output=None, *, scheduler: str | None = None,
         ``.nc`` (netCDF, written atomically) or ``.zarr`` (needs zarr); finished cells are kept
         in ``<output>.cells/``. None: nothing is written and nothing resumed.
     scheduler : str, optional
-        address of a running Dask scheduler (``tcp://host:port``); default a ``LocalCluster``.
+        address of a running Dask scheduler (``tcp://host:port``; needs ``seakeep[dask]``);
+        default local worker processes.
     workers : int, optional
         local worker processes (1 thread each); default the number of cores; ``0`` runs the
-        cells one after the other in this process without Dask.
+        cells one after the other in this process.
     keep_series : path, optional
         folder for the full result (netCDF) of every cell, ``<cell_id>.nc``; written by the
         workers, so with a remote cluster it must be on a shared file system.
@@ -290,7 +443,7 @@ def run_sweep(plan, output=None, *, scheduler: str | None = None,
     max_cells : int, optional
         stop after this many newly run cells (debugging; the rest stays pending).
     in_flight : int, optional
-        tasks on the cluster at once (default two per worker thread).
+        tasks submitted at once (default two per worker process or thread).
     retry_failed : bool
         run failed cells of an earlier invocation again.
     """
