@@ -1,5 +1,8 @@
 """Run independent assessment tasks serially, in a process pool or on Dask distributed.
 
+The process pool is the sweep engine's (:mod:`seakeep.sweep.engine`: spawned worker
+processes with one BLAS thread each); Dask needs the optional ``seakeep[dask]``.
+
 Every task is a plain picklable dict and every function a module-level function, so that the
 same task gives the same result on any executor (the seeds travel in the task, nothing is
 drawn from global state).
@@ -25,10 +28,14 @@ def map_tasks(fn: Callable[[dict], dict], tasks: Sequence[dict], executor: str =
         return [fn(t) for t in tasks]
     n = workers or min(len(tasks), os.cpu_count() or 1)
     if executor == "processes":
-        from concurrent.futures import ProcessPoolExecutor
+        # the sweep engine's local pool: spawned processes, one BLAS thread each
+        from ..sweep.engine import _start_pool, _stop_pool
 
-        with ProcessPoolExecutor(max_workers=n) as pool:
+        pool = _start_pool(n)
+        try:
             return list(pool.map(fn, tasks))
+        finally:
+            _stop_pool(pool)
     if executor == "dask":
         # the sweep engine's cluster: LocalCluster of single-threaded processes, or a scheduler
         from ..sweep.engine import _open_client, check_workers
