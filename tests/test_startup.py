@@ -150,3 +150,15 @@ def test_netcdf_written_without_to_netcdf_is_the_same_file(tmp_path, monkeypatch
     with xr.open_dataset(tmp_path / "new.nc") as back:
         assert back.encoding["unlimited_dims"] == {"time"}
         xr.testing.assert_identical(back.load(), open_result(tmp_path / "ref.nc"))
+
+
+def test_batch_hands_out_the_costliest_cases_first(tmp_path):
+    """Longest-processing-time order: the 100-component seas (T08, T19: 1800 s, ~8x a regular
+    wave per step) before the regular-wave cases (T04: 1500 s), the decay test T01 (400 s)
+    last; an unreadable file costs nothing."""
+    from seakeep.batch import estimated_cost
+
+    cost = {n: estimated_cost(CASES / "safedor" / f"{n}.toml") for n in ("T01", "T04", "T08")}
+    assert cost["T08"] > 5 * cost["T04"] > 5 * cost["T01"] > 0
+    (tmp_path / "bad.toml").write_text("not toml [")
+    assert estimated_cost(tmp_path / "bad.toml") == 0.0

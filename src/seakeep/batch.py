@@ -19,7 +19,7 @@ from pathlib import Path
 from .io import write_text
 from .schema import CaseError
 
-__all__ = ["run_case_file", "run_batch", "case_task", "batch_row", "COLUMNS"]
+__all__ = ["run_case_file", "run_batch", "case_task", "batch_row", "estimated_cost", "COLUMNS"]
 
 COLUMNS = ["case", "status", "heading_deg", "froude", "steady_roll_range_deg",
            "steady_roll_amplitude_deg", "max_roll_deg", "onset_time_s", "steady_state_status",
@@ -44,6 +44,25 @@ def batch_row(rec: dict) -> dict:
     row.update({k: s[k] for k in COLUMNS if k in s and k not in ("status", "wall_time_s")})
     row["wall_time_s"] = round(float(rec.get("wall_time_s") or 0.0), 2)
     return row
+
+
+def estimated_cost(path) -> float:
+    """A rough cost of running a case file, for the order in which a batch hands them out:
+    simulated time (over ``run.dt`` when given) times the wave components the pressure
+    integration sums at every step (measured: a 100-component sea costs about 8x a regular
+    wave per step). 0 for a file that cannot be read (it fails at once)."""
+    from .case import read_case_data
+
+    try:
+        data = read_case_data(path)
+        run, waves = data.get("run", {}), data.get("waves", {})
+        steps = float(run.get("duration", 60.0)) / float(run.get("dt", 1.0))
+        components = (float(waves.get("n_components", 200))
+                      if str(waves.get("kind", "")).startswith(("spectrum", "directional"))
+                      else 1.0)
+    except (CaseError, TypeError, ValueError, AttributeError):
+        return 0.0
+    return steps * (1.0 + components / 12.0)
 
 
 def run_case_file(path: str, outdir: str) -> dict:
@@ -85,7 +104,11 @@ def run_batch(folder, outdir, workers: int | None = None, progress=None,
     outdir.mkdir(parents=True, exist_ok=True)
     rows = []
     t0 = time.perf_counter()
-    with run_tasks([case_task(f, outdir) for f in files], scheduler=scheduler,
+    # the costliest first (longest-processing-time order): a long irregular-sea case handed
+    # out last would leave the other workers idle while it runs (SAFEDOR: 31.6 s -> 28.8 s of
+    # the 57.6 s of cases on two workers)
+    order = sorted(files, key=estimated_cost, reverse=True) if workers != 0 else files
+    with run_tasks([case_task(f, outdir) for f in order], scheduler=scheduler,
                    workers=workers) as records:
         for rec in records:
             rows.append(batch_row(rec))
