@@ -25,6 +25,7 @@ import attrs
 import numpy as np
 
 from . import plugins
+from .cache import BoundedCache, content_key
 from .constants import DOFS
 from .schema import CaseError
 
@@ -70,15 +71,28 @@ def check_inputs(ctx, names) -> None:
                         key="loading", file=str(case.path) if case.path else None)
 
 
+_LIMITS = BoundedCache("stability-limit", maxsize=16)
+
+
 @functools.lru_cache(maxsize=16)
 def stability_limit(integrator_cls, options: tuple = ()) -> float:
     """Largest ``omega h`` for which ``integrator_cls`` keeps the undamped oscillator
     ``x'' = -omega^2 x`` from growing by more than 5 % per period (theory §7.4), by bisection
     over 20 periods of the integrator's own stepping.
 
-    ``inf`` for an adaptive integrator (its error control limits the step itself)."""
+    ``inf`` for an adaptive integrator (its error control limits the step itself). Kept on
+    disk for seakeep's own integrators (30 ms of every run's start; the disk entry carries the
+    digest of seakeep's code, not of a plugin's)."""
     if getattr(integrator_cls, "name", "") == "adaptive":
         return math.inf
+    if integrator_cls.__module__.split(".")[0] == "seakeep":
+        key = content_key("stability_limit", GROWTH_PER_PERIOD, integrator_cls.__module__,
+                          integrator_cls.__qualname__, [list(o) for o in options])
+        return _LIMITS.get(key, lambda: _measured_limit(integrator_cls, options))
+    return _measured_limit(integrator_cls, options)
+
+
+def _measured_limit(integrator_cls, options: tuple) -> float:
     periods = 20
 
     def grows(wh: float) -> bool:
