@@ -162,3 +162,19 @@ def test_batch_hands_out_the_costliest_cases_first(tmp_path):
     assert cost["T08"] > 5 * cost["T04"] > 5 * cost["T01"] > 0
     (tmp_path / "bad.toml").write_text("not toml [")
     assert estimated_cost(tmp_path / "bad.toml") == 0.0
+
+
+def test_console_script_starts_blas_single_threaded():
+    """The command starts the BLAS libraries with SEAKEEP_BLAS_THREADS threads (default 1)
+    unless the user set the libraries' own variables."""
+    from seakeep.console import blas_environment
+
+    env = {}
+    blas_environment(env)
+    assert env == {"OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+    env = {"SEAKEEP_BLAS_THREADS": "2", "MKL_NUM_THREADS": "4"}
+    blas_environment(env)
+    assert env["OPENBLAS_NUM_THREADS"] == "2" and env["MKL_NUM_THREADS"] == "4"
+    res = subprocess.run([sys.executable, "-m", "seakeep", "--version"], capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0 and res.stdout.startswith("seakeep ")
