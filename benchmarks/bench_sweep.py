@@ -77,15 +77,16 @@ def sweep_figures(n_cells: int, duration: float) -> dict:
               f"{1e3 * (t_serial / n - c_serial):+6.1f} ms around it)")
         for nw in (1, 2):
             # the pool's start: a sweep of one cell per worker, less the cell itself
-            t_small, c_small = timed_sweep(make_plan(nw, 0.1, first=n), tmp, f"start{nw}",
+            t_small, c_small = timed_sweep(make_plan(nw, 1.0, first=n), tmp, f"start{nw}",
                                            workers=nw)
             t, c = timed_sweep(plan, tmp, f"w{nw}", workers=nw)
             start = t_small - c_small
             out[f"pool_{nw}"] = {"wall_s": t, "cell_s": c, "start_s": start}
+            # a fresh pool per sweep: its first cell in each worker also loads the compiled
+            # kernel and the lazy imports, which the mean cell time includes
             print(f"  {nw} worker{'s' if nw > 1 else ' '} (local pool):      {t:7.2f} s  "
-                  f"{n / t:6.2f} cells/s  (a cell {1e3 * c:6.1f} ms inside, "
-                  f"{1e3 * (nw * (t - start) / n - c):+6.1f} ms around it; pool start "
-                  f"{start:.2f} s)")
+                  f"{n / t:6.2f} cells/s  (a cell {1e3 * c:6.1f} ms inside, first cells "
+                  f"included; pool start {start:.2f} s)")
         t1 = out["pool_1"]["wall_s"] - out["pool_1"]["start_s"]
         out["pool_overhead_ms_per_cell"] = 1e3 * (t1 - t_serial) / n
         print(f"  overhead per cell of the pool, 1 worker vs one process: "
