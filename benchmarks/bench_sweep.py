@@ -131,7 +131,7 @@ def dask_figures(plan, tmp: Path) -> dict:
 # ----------------------------------------------------------------- whole-process figures
 
 def seakeep_cmd(*args) -> list[str]:
-    return [sys.executable, "-m", "seakeep.cli", *map(str, args)]
+    return [sys.executable, "-m", "seakeep", *map(str, args)]  # as the console script starts
 
 
 def whole_process(cmd, repeats: int, env=None) -> dict:
