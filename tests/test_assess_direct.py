@@ -49,6 +49,7 @@ def s175():
     return load_case(CASES / "s175.toml")
 
 
+@pytest.mark.slow  # a process pool: a few seconds
 def test_seeds_independent_and_reproducible_serial_and_pool(s175):
     """Realisation i gives the same sea serially and in a process pool; two realisations'
     3-hour elevation records are uncorrelated (|r| < 0.1, about 3 standard errors for ~1000
@@ -77,6 +78,7 @@ def test_seeds_reproducible_on_dask(s175):
         assert (a["spawn_key"], a["wave_phase_first"]) == (b["spawn_key"], b["wave_phase_first"])
 
 
+@pytest.mark.slow  # subprocesses / a process pool: a few seconds
 def test_short_direct_run_same_serial_and_pool(s175):
     """Two 40 s realisations (fk, linear damping): identical results in and out of process."""
     a = direct_assessment(s175, COND, 2, 40.0, n_components=30, discard=10.0)

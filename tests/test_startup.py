@@ -70,6 +70,7 @@ def test_plain_run_imports_neither_distributed_nor_unneeded_solvers(tmp_path):
     assert out.is_file()
 
 
+@pytest.mark.slow  # subprocesses / a process pool: a few seconds
 def test_plain_run_without_dask_writes_the_same_result(tmp_path):
     """With dask missing, the run succeeds and its file holds the same motions as one written
     with dask installed (xarray then takes its other paths)."""
@@ -100,6 +101,7 @@ def _rows(folder):
                 for r in csv.DictReader(f)}
 
 
+@pytest.mark.slow  # subprocesses / a process pool: a few seconds
 def test_local_parallel_batch_runs_without_dask(tmp_path):
     """``seakeep batch --workers 2`` on worker processes with dask missing: the same table as
     the cases run one after the other in this process (--workers 0)."""
