@@ -109,10 +109,18 @@ _FREE_TEXT = {"scheduler": "ADDRESS", "forces": "MODELS", "coefficients": "PROVI
 def _name_free_text(param) -> None:
     if not isinstance(param, typer.core.TyperOption) or param.metavar is not None:
         return
-    if param.is_flag or param.display_type(None) != "<str>":
+    if param.is_flag or not _is_free_text(param):
         return
     name = (param.name or "").lower()
     param.metavar = _FREE_TEXT.get(name, "RANGE" if _is_range(param) else name.upper())
+
+
+def _is_free_text(param) -> bool:
+    # typer >= 0.29 describes a parameter's type itself; older ones through click's type
+    show = getattr(param, "display_type", None)
+    if show is not None:
+        return show(None) == "<str>"
+    return getattr(getattr(param, "type", None), "name", None) in ("str", "text")
 
 
 def _is_range(param) -> bool:
