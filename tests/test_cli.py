@@ -106,3 +106,31 @@ def test_help_shows_no_python_type_names():
                                  env={"COLUMNS": "200"})
         assert res.exit_code == 0, (name, res.output)
         assert "<bool>" not in res.output and "<str>" not in res.output, (name, res.output)
+        if name == "batch":  # rich markup must not eat the extra's brackets
+            assert "seakeep[dask]" in res.output, res.output
+
+
+def test_a_closed_pipe_is_not_an_internal_error():
+    """`seakeep plugins | head -1`: the reader may close the pipe before seakeep has written;
+    that ends the command quietly with exit 0, not as exit 70 'internal error'."""
+    p = subprocess.Popen([sys.executable, "-m", "seakeep", "plugins"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
+    p.stdout.close()  # before the child writes a byte: its first write gets EPIPE
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 0, err
+    assert "internal error" not in err and "Traceback" not in err, err
+
+
+def test_one_wave_option_changes_only_that_of_the_case_wave():
+    """`--wave-height 4` on the default case (regular, 3.6 m, 10.63 s) keeps its period; a
+    case without a regular wave needs both options, said in one line naming the case."""
+    from seakeep.cli import _regular_wave
+
+    assert _regular_wave(None, 4.0, None, None) == {"kind": "regular", "height": 4.0,
+                                                    "period": 10.63}
+    assert _regular_wave(None, None, None, 150.0) == {"kind": "regular", "height": 3.6,
+                                                      "length": 150.0}
+    res = CliRunner().invoke(app, ["run", str(CASES / "safedor" / "T08.toml"),
+                                   "--wave-height", "3", "--duration", "5"])
+    assert res.exit_code == 2
+    assert "T08.toml: the case has no regular wave to change" in res.output

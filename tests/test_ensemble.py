@@ -72,5 +72,19 @@ def test_cli_realisations(tmp_path):
     with xr.open_dataset(out) as ds:
         assert ds.sizes["realisation"] == 2
         assert [int(s) for s in ds.seed.values] == summary["seeds"]
+    # summary and plot read an ensemble file: one summary per realisation, with its seed;
+    # the max roll of each is its own (the summary refines the sampled peak by a parabola:
+    # at least the largest sample, within 1 % of it at this step)
+    res = CliRunner().invoke(app, ["summary", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    rows = json.loads(res.output)
+    assert [r["seed"] for r in rows] == summary["seeds"]
+    with xr.open_dataset(out) as ds:
+        for i, r in enumerate(rows):
+            roll = np.degrees(np.abs(ds["roll"].isel(realisation=i).values)).max()
+            assert roll <= r["max_roll_deg"] <= 1.01 * roll
+    pytest.importorskip("matplotlib")
+    res = CliRunner().invoke(app, ["plot", str(out), "-o", str(tmp_path / "e.png")])
+    assert res.exit_code == 0 and (tmp_path / "e.png").stat().st_size > 0, res.output
     res = CliRunner().invoke(app, ["run", str(T08), "--workers", "2"])
     assert res.exit_code != 0 and "--realisations" in res.output

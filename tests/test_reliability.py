@@ -339,3 +339,24 @@ def test_irregular_seed_recorded(tmp_path):
         with xr.open_dataset(out) as ds:
             assert ds.attrs["wave_seed"] == seed
             assert ds.attrs["wave_seed_source"].startswith(source)
+
+
+def test_wave_forcing_is_not_a_stability_limit():
+    """docs/theory.md §7.4: stability is decided by the natural periods only. The stock T08
+    (head seas, 12 kn: shortest encounter period 1.43 s, omega h = 1.09 with dt 0.25 s, above
+    abm4's 0.69) runs stably, so its step check must not predict a blow-up; with dt 0.5 s the
+    waves are sampled below 4 steps a period, which is an accuracy warning."""
+    from seakeep.context import prepare
+    from seakeep.system import assemble, build_models
+
+    t08 = CASES / "safedor" / "T08.toml"
+    case = load_case(t08)
+    ctx = assemble(prepare(case), build_models(case, list(case.run.forces)))
+    rep = check_step(ctx, ABM4, {}, np.ones(3, bool))
+    assert rep.shortest_encounter_period == pytest.approx(1.43, abs=0.01)
+    assert not any("stability limit" in w for w in rep.warnings), rep.warnings
+    case = load_case(t08, [("run.dt", 0.5)])
+    ctx = assemble(prepare(case), build_models(case, list(case.run.forces)))
+    warned = check_step(ctx, ABM4, {}, np.ones(3, bool)).warnings
+    assert any("encounter period of the waves" in w for w in warned), warned
+    assert not any("stability limit" in w for w in warned), warned

@@ -101,6 +101,32 @@ def _load(case: Path | None, sets: list[str] | None, extra: list | None = None):
     return load_case(path, overrides)
 
 
+def _regular_wave(case: Path | None, height, period, length) -> dict:
+    """The ``[waves]`` of ``--wave-height/--wave-period/--wave-length``: what is not given
+    is kept from the case's regular wave (so ``--wave-height 4`` changes only the height)."""
+    from .case import default_case_path, read_case_data
+
+    if period is not None and length is not None:
+        fail("give --wave-period or --wave-length, not both")
+    path = case if case is not None else default_case_path()
+    try:
+        old = read_case_data(path).get("waves", {})
+    except Exception:  # noqa: BLE001 - an unreadable case is reported when it is loaded
+        old = {}
+    old = old if isinstance(old, dict) and old.get("kind", "regular") == "regular" else {}
+    wave = {"kind": "regular"}
+    if height is None:
+        height = old.get("height")
+    if period is None and length is None:
+        period, length = old.get("period"), old.get("length")
+    if height is None or (period is None and length is None):
+        fail(f"{path}: the case has no regular wave to change: give --wave-height and one of "
+             "--wave-period, --wave-length")
+    wave["height"] = height
+    wave.update({"period": period} if period is not None else {"length": length})
+    return wave
+
+
 def _run_interrupted(output=None, **_) -> str:
     """Ctrl-C outside the stepping (loading, coefficients, writing): nothing is kept."""
     return "nothing saved" + (f" ({output} is untouched)" if output is not None else "")
@@ -176,11 +202,7 @@ def run(
     if coefficients:
         extra.append(("run.coefficients", coefficients))
     if wave_height is not None or wave_period is not None or wave_length is not None:
-        if wave_height is None or (wave_period is None) == (wave_length is None):
-            fail("a regular wave needs --wave-height and one of --wave-period, --wave-length")
-        wave = {"kind": "regular", "height": wave_height}
-        wave.update({"period": wave_period} if wave_period is not None else {"length": wave_length})
-        extra.append(("waves", wave))
+        extra.append(("waves", _regular_wave(case, wave_height, wave_period, wave_length)))
     if realisations is not None:
         return _run_ensemble(case, sets, extra, realisations, workers, scheduler, output,
                              json_out)
@@ -482,6 +504,23 @@ def summary(result: Path = typer.Argument(..., help="result netCDF file"),
         ds = open_result(result)
     except Exception as exc:  # noqa: BLE001 - netCDF/HDF errors come in many types
         fail(f"{result}: not a readable netCDF result ({exc})")
+    if "realisation" in ds.dims:
+        # an ensemble (`run --realisations`): one summary per realisation, with its seed
+        rows = []
+        for i in range(ds.sizes["realisation"]):
+            one = ds.isel(realisation=i)
+            row = {"realisation": int(ds["realisation"].values[i])}
+            if "seed" in ds:
+                row["seed"] = int(one["seed"].values)
+            rows.append({**row, **summarize(one)})
+        if json_out:
+            echo_json(rows)
+        else:
+            for row in rows:
+                typer.echo(f"realisation {row['realisation']}:")
+                typer.echo("\n".join(f"  {k:<34} {_plain(v)}" for k, v in row.items()
+                                      if k != "realisation"))
+        return
     s = summarize(ds)
     if json_out:
         echo_json(s)
@@ -533,6 +572,11 @@ def plot(result: Path = typer.Argument(..., help="result, RAO, GZ or decay file"
             fail(f"{result}: not a time-domain result (no 'motion'); use --kind rao/gz/polar/map")
         from .post.summary import summarize
 
+        if "realisation" in ds.dims:
+            # an ensemble: the time series of its first realisation (each is a plain run)
+            typer.echo(f"{result}: {ds.sizes['realisation']} realisations; drawing realisation "
+                       f"{int(ds['realisation'].values[0])}", err=True)
+            ds = ds.isel(realisation=0)
         start = summarize(ds).get("steady_state_start_s")
         plotting.plot_timeseries(ds, output, steady_start=start)
     elif kind == "rao":

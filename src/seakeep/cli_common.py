@@ -162,12 +162,25 @@ def guard(fn=None, *, on_interrupt=None):
             msg = on_interrupt(*a, **k) if on_interrupt else None
             typer.echo(f"\ninterrupted{': ' + msg if msg else ''}", err=True)
             raise typer.Exit(EXIT_INTERRUPTED) from None
+        except BrokenPipeError:
+            # the reader closed the pipe (`seakeep plugins | head`): it has what it wanted;
+            # stdout goes to /dev/null so that Python's own flush at exit stays quiet
+            _quiet_stdout()
+            raise typer.Exit(EXIT_OK) from None
         except Exception as exc:  # a bug, not bad input: say so in one line
             if os.environ.get("SEAKEEP_DEBUG"):
                 raise
             fail(f"internal error: {type(exc).__name__}: {exc} (set SEAKEEP_DEBUG=1 for the "
                  "traceback, and please report it)", code=EXIT_INTERNAL)
     return wrapper
+
+
+def _quiet_stdout() -> None:
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def _one_line_warning(message, category, filename, lineno, file=None, line=None):

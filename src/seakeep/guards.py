@@ -36,6 +36,9 @@ MAX_PITCH = math.radians(45.0)
 # steps per shortest period below which a 4th-order method loses accuracy (its phase and
 # amplitude error per period grow as (omega h)^4 to (omega h)^6)
 MIN_STEPS_PER_PERIOD = 10.0
+# steps per shortest encounter period of the waves: the forcing is sampled at the steps, and
+# below 4 samples a period its interpolation by the 4th-order method misses the component
+MIN_WAVE_STEPS = 4.0
 # the work-energy balance may drift by quadrature error; a blow-up breaks it by far more
 ENERGY_TOLERANCE = 0.5
 # growth of the undamped oscillator per period that counts as unstable: beyond it a run
@@ -136,9 +139,8 @@ class StepReport:
 
     @property
     def shortest_period(self) -> float:
+        """The shortest natural period, s: what the integrator's stability depends on."""
         periods = list(self.natural_periods.values())
-        if self.shortest_encounter_period:
-            periods.append(self.shortest_encounter_period)
         return min(periods) if periods else math.inf
 
     @property
@@ -204,20 +206,24 @@ def check_step(ctx, integrator_cls, integrator_options: dict, free: np.ndarray) 
     report = StepReport(dt=dt, rule=rule, natural_periods=nat, shortest_encounter_period=enc,
                         integrator=name, stability_limit=limit)
     warnings = []
-    t_min = report.shortest_period
     if dt > rule * 1.0001:
         warnings.append(f"time step {dt:g} s exceeds the thesis rule h <= 0.1 sqrt(Lpp/g) = "
                         f"{rule:.3g} s")
-    if math.isfinite(t_min):
-        w = 2 * math.pi / t_min
-        if w * dt >= limit:
-            warnings.append(f"time step {dt:g} s is beyond the stability limit of {name} "
-                            f"(omega h = {w * dt:.2f} >= {limit:.2f} for the shortest period "
-                            f"{t_min:.2f} s): the run will blow up")
-        elif dt > t_min / MIN_STEPS_PER_PERIOD:
-            warnings.append(f"time step {dt:g} s resolves the shortest period {t_min:.2f} s "
-                            f"with only {t_min / dt:.0f} steps (at least "
-                            f"{MIN_STEPS_PER_PERIOD:.0f} are needed for accuracy)")
+    # stability is a property of the free oscillation: the natural periods decide it; the
+    # waves are a forcing, sampled at the steps, which limits accuracy but cannot blow up
+    t_nat = min(nat.values()) if nat else math.inf
+    if math.isfinite(t_nat) and 2 * math.pi / t_nat * dt >= limit:
+        warnings.append(f"time step {dt:g} s is beyond the stability limit of {name} "
+                        f"(omega h = {2 * math.pi / t_nat * dt:.2f} >= {limit:.2f} for the "
+                        f"shortest natural period {t_nat:.2f} s): the run will blow up")
+    elif dt > t_nat / MIN_STEPS_PER_PERIOD:
+        warnings.append(f"time step {dt:g} s resolves the shortest natural period {t_nat:.2f} s "
+                        f"with only {t_nat / dt:.0f} steps (at least "
+                        f"{MIN_STEPS_PER_PERIOD:.0f} are needed for accuracy)")
+    if enc and dt > enc / MIN_WAVE_STEPS:
+        warnings.append(f"time step {dt:g} s samples the shortest encounter period of the "
+                        f"waves, {enc:.2f} s, with only {enc / dt:.1f} steps (at least "
+                        f"{MIN_WAVE_STEPS:.0f} to resolve that forcing)")
     return attrs.evolve(report, warnings=tuple(warnings))
 
 

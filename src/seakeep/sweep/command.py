@@ -18,7 +18,7 @@ from .store import cells_dir
 __all__ = ["sweep_command", "batch_command"]
 
 SchedulerOpt = typer.Option(None, "--scheduler", help="address of a running Dask scheduler, "
-                            "tcp://host:port (needs pip install 'seakeep[dask]'; default: "
+                            "tcp://host:port (needs pip install 'seakeep\\[dask]'; default: "
                             "local worker processes)")
 QuietOpt = cc.flag("--quiet", "-q", help="no progress bar")
 
