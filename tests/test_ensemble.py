@@ -72,6 +72,7 @@ def test_cli_realisations(tmp_path):
     with xr.open_dataset(out) as ds:
         assert ds.sizes["realisation"] == 2
         assert [int(s) for s in ds.seed.values] == summary["seeds"]
+        assert "[waves]" in ds.attrs["case_toml"] and "case_toml_note" in ds.attrs
     # summary and plot read an ensemble file: one summary per realisation, with its seed;
     # the max roll of each is its own (the summary refines the sampled peak by a parabola:
     # at least the largest sample, within 1 % of it at this step)

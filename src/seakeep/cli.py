@@ -151,8 +151,8 @@ def run(
     froude: float = typer.Option(None, "--froude", help="Froude number (instead of --speed)"),
     captive: bool = flag("--captive", help="hold the hull at its mean position and record the "
                          "forces"),
-    coefficients: str = typer.Option(None, "--coefficients", help="coefficient provider, e.g. "
-                                     "lewis, frank, capytaine (see seakeep plugins)"),
+    coefficients: str = typer.Option(None, "--coefficients", help="coefficient provider: lewis, "
+                                     "frank, or a plugin's (see seakeep plugins)"),
     quiet: bool = flag("--quiet", "-q", help="no progress bar"),
     json_out: bool = json_option("the run summary"),
     realisations: int = typer.Option(None, "--realisations", min=1, help="irregular seas: run "

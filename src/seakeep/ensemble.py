@@ -101,6 +101,15 @@ def run_ensemble(data: dict, path: Path | None, n: int, *, scheduler: str | None
     first = records[int(out.realisation[0])]["labels"]
     out.attrs.update(seed_entropy=first["entropy"], seed_condition_key=int(first["spawn_key"][0]),
                      n_realisations=int(n), n_failed=len(failed))
+    # the realisations differ only in waves.seed (the seed coordinate), so their attributes
+    # that name it conflict and were dropped: keep those of the first, saying so
+    first_attrs = parts[0].attrs
+    for key in ("case_toml", "step_warnings"):
+        if key in first_attrs and key not in out.attrs:
+            out.attrs[key] = first_attrs[key]
+    if "case_toml" in out.attrs:
+        out.attrs["case_toml_note"] = ("the case of the first realisation; the others differ "
+                                       "only in waves.seed (the seed coordinate)")
     if failed:
         out.attrs["failed_realisations"] = "; ".join(f"{i}: {e}" for i, e in failed.items())
     return out
