@@ -134,3 +134,10 @@ def test_one_wave_option_changes_only_that_of_the_case_wave():
                                    "--wave-height", "3", "--duration", "5"])
     assert res.exit_code == 2
     assert "T08.toml: the case has no regular wave to change" in res.output
+
+
+def test_run_without_output_says_the_result_is_not_kept():
+    res = CliRunner().invoke(app, ["run", str(CASES / "box-ship.toml"), "--duration", "2",
+                                   "-q"])
+    assert res.exit_code == 0, res.output
+    assert "result not saved: give -o FILE.nc" in res.output

@@ -299,6 +299,8 @@ def _format_summary(name, s, output) -> str:
         lines.append(f"  {'parametric roll':<24} {'yes' if s['parametric_roll'] else 'no':>10}")
     if output:
         lines.append(f"  written to {output}")
+    else:
+        lines.append("  (result not saved: give -o FILE.nc to keep it)")
     return "\n".join(lines)
 
 
@@ -738,7 +740,7 @@ def cache_cmd(action: CacheAction = typer.Argument(CacheAction.info, help="info:
     if action is CacheAction.clear:
         n, freed = clear_cache(root) if root is not None else (0, 0)
         info = {"folder": str(root) if root else None, "removed": n, "freed_bytes": freed}
-        text = (f"{root}: removed {n} entries ({freed / 1e6:.1f} MB)" if root
+        text = (f"{root}: removed {n} entries ({freed / 2**20:.1f} MiB)" if root
                 else "the disk cache is off (SEAKEEP_CACHE=off): nothing to clear")
     else:
         entries = cache_entries(root) if root is not None else []
@@ -752,9 +754,10 @@ def cache_cmd(action: CacheAction = typer.Argument(CacheAction.info, help="info:
         if root is None:
             text = "the disk cache is off (SEAKEEP_CACHE=off); set-up results stay in memory"
         else:
-            lines = [f"{root}: {len(entries)} entries, {info['bytes'] / 1e6:.1f} MB of "
-                     f"{info['limit_bytes'] / 1e6:.0f} MB"]
-            lines += [f"  {k:<20} {len(v):>5} entries {sum(v) / 1e6:>9.1f} MB"
+            # binary units, as SEAKEEP_CACHE_SIZE's default (1 GiB) is given
+            lines = [f"{root}: {len(entries)} entries, {info['bytes'] / 2**20:.1f} MiB of "
+                     f"{info['limit_bytes'] / 2**20:.0f} MiB"]
+            lines += [f"  {k:<20} {len(v):>5} entries {sum(v) / 2**20:>9.1f} MiB"
                       for k, v in sorted(kinds.items())]
             text = "\n".join(lines)
     if json_out:
