@@ -519,15 +519,18 @@ def summary(result: Path = typer.Argument(..., help="result netCDF file"),
             echo_json(rows)
         else:
             for row in rows:
-                typer.echo(f"realisation {row['realisation']}:")
-                typer.echo("\n".join(f"  {k:<34} {_plain(v)}" for k, v in row.items()
-                                      if k != "realisation"))
+                typer.echo(f"realisation {row.pop('realisation')}:")
+                _echo_summary(row)
         return
     s = summarize(ds)
     if json_out:
         echo_json(s)
     else:
-        typer.echo("\n".join(f"  {k:<34} {_plain(v)}" for k, v in s.items()))
+        _echo_summary(s)
+
+
+def _echo_summary(s: dict) -> None:
+    typer.echo("\n".join(f"  {k:<34} {_plain(v)}" for k, v in s.items()))
 
 
 def _plain(v) -> str:

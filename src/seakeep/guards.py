@@ -211,11 +211,12 @@ def check_step(ctx, integrator_cls, integrator_options: dict, free: np.ndarray) 
                         f"{rule:.3g} s")
     # stability is a property of the free oscillation: the natural periods decide it; the
     # waves are a forcing, sampled at the steps, which limits accuracy but cannot blow up
-    t_nat = min(nat.values()) if nat else math.inf
-    if math.isfinite(t_nat) and 2 * math.pi / t_nat * dt >= limit:
+    t_nat = report.shortest_period
+    wh = 2 * math.pi / t_nat * dt
+    if wh >= limit:
         warnings.append(f"time step {dt:g} s is beyond the stability limit of {name} "
-                        f"(omega h = {2 * math.pi / t_nat * dt:.2f} >= {limit:.2f} for the "
-                        f"shortest natural period {t_nat:.2f} s): the run will blow up")
+                        f"(omega h = {wh:.2f} >= {limit:.2f} for the shortest natural period "
+                        f"{t_nat:.2f} s): the run will blow up")
     elif dt > t_nat / MIN_STEPS_PER_PERIOD:
         warnings.append(f"time step {dt:g} s resolves the shortest natural period {t_nat:.2f} s "
                         f"with only {t_nat / dt:.0f} steps (at least "
