@@ -142,7 +142,9 @@ def run(
     duration: float = typer.Option(None, "--duration", help="simulated time, s"),
     dt: float = typer.Option(None, "--dt", help="time step, s"),
     integrator: Integrator = typer.Option(None, "--integrator", help="time integrator"),
-    wave_height: float = typer.Option(None, "--wave-height", help="regular wave height, m"),
+    wave_height: float = typer.Option(None, "--wave-height", help="regular wave height, m "
+                                      "(a wave option not given is kept from the case's "
+                                      "regular wave)"),
     wave_period: float = typer.Option(None, "--wave-period", help="regular wave period, s"),
     wave_length: float = typer.Option(None, "--wave-length", help="regular wave length, m"),
     heading: str = typer.Option(None, "--heading", help="wave heading, deg (180 = head seas; "
